@@ -1,0 +1,94 @@
+//! Rigid-body equations of motion: eq:gen1 (translation, ground-relative body velocity),
+//! eq:gen2 (rotation, full inertia tensor), eq:gen3 (navigation) and the quaternion form
+//! of eq:gen4.
+
+use crate::params::AircraftParams;
+use crate::state::{self, State};
+use nalgebra::{Matrix3, Vector3};
+
+/// Inertia data precomputed for the stepper.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidBody {
+    /// Mass, kg.
+    pub m: f64,
+    /// Inertia tensor J.
+    pub j: Matrix3<f64>,
+    /// Its inverse.
+    pub j_inv: Matrix3<f64>,
+}
+
+impl RigidBody {
+    /// From a validated parameter set (J positive definite).
+    pub fn new(p: &AircraftParams) -> Self {
+        let j = p.inertia();
+        let j_inv = j
+            .try_inverse()
+            .expect("validated inertia tensors are invertible");
+        RigidBody {
+            m: p.mass.m,
+            j,
+            j_inv,
+        }
+    }
+
+    /// Time derivative of the full state for body force `f` and moment `mom` (body axes,
+    /// everything included: aerodynamics, thrust, gravity).
+    #[inline]
+    pub fn derivatives(&self, x: &State, f: &Vector3<f64>, mom: &Vector3<f64>) -> State {
+        let r_bi = state::rotation_body_to_ned(x);
+        let uvw = Vector3::new(x[state::U], x[state::V], x[state::W]);
+        let w = Vector3::new(x[state::P], x[state::Q], x[state::R]);
+        let pos_dot = r_bi * uvw;
+        // eq:gen1: m vdot = F + m (rv - qw, pw - ru, qu - pv) = F - m omega x v.
+        let vel_dot = f / self.m - w.cross(&uvw);
+        // eq:gen2: J omegadot = M - omega x (J omega).
+        let w_dot = self.j_inv * (mom - w.cross(&(self.j * w)));
+        let (e0, e1, e2, e3) = (x[state::E0], x[state::E1], x[state::E2], x[state::E3]);
+        let (p, q, r) = (w.x, w.y, w.z);
+        let mut d = State::zeros();
+        d[state::PN] = pos_dot.x;
+        d[state::PE] = pos_dot.y;
+        d[state::PD] = pos_dot.z;
+        d[state::U] = vel_dot.x;
+        d[state::V] = vel_dot.y;
+        d[state::W] = vel_dot.z;
+        d[state::E0] = 0.5 * (-p * e1 - q * e2 - r * e3);
+        d[state::E1] = 0.5 * (p * e0 + r * e2 - q * e3);
+        d[state::E2] = 0.5 * (q * e0 - r * e1 + p * e3);
+        d[state::E3] = 0.5 * (r * e0 + q * e1 - p * e2);
+        d[state::P] = w_dot.x;
+        d[state::Q] = w_dot.y;
+        d[state::R] = w_dot.z;
+        d
+    }
+}
+
+/// The reduced inertia terms of eq:rot: `[Gamma, Gamma_1, ..., Gamma_8]`, valid for
+/// `Ixy = Iyz = 0` (Beard & McLain p. 36).
+pub fn gammas(p: &AircraftParams) -> [f64; 9] {
+    let (jx, jy, jz, jxz) = (p.mass.jx, p.mass.jy, p.mass.jz, p.mass.jxz);
+    let g = jx * jz - jxz * jxz;
+    [
+        g,
+        jxz * (jx - jy + jz) / g,
+        (jz * (jz - jy) + jxz * jxz) / g,
+        jz / g,
+        jxz / g,
+        (jz - jx) / jy,
+        jxz / jy,
+        ((jx - jy) * jx + jxz * jxz) / g,
+        jx / g,
+    ]
+}
+
+/// Angular acceleration in the Gamma form of eq:rot (symmetric airframe only).
+pub fn omega_dot_gamma_form(p: &AircraftParams, w: &Vector3<f64>, mom: &Vector3<f64>) -> Vector3<f64> {
+    let gm = gammas(p);
+    let (pr, q, r) = (w.x, w.y, w.z);
+    let (l, m, n) = (mom.x, mom.y, mom.z);
+    Vector3::new(
+        gm[1] * pr * q - gm[2] * q * r + gm[3] * l + gm[4] * n,
+        gm[5] * pr * r - gm[6] * (pr * pr - r * r) + m / p.mass.jy,
+        gm[7] * pr * q - gm[1] * q * r + gm[4] * l + gm[8] * n,
+    )
+}

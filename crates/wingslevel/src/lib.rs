@@ -1,0 +1,22 @@
+//! # wingslevel
+//!
+//! Fixed-wing UAV flight dynamics and control for aerial imaging: a 6-DOF RK4 model with
+//! quaternion attitude, wind and Dryden gusts; trim; linear models; gain synthesis; aileron
+//! only (AOTC), rudder augmented (RATC) and blended lateral autopilots; path following and
+//! management; the image-error model of Fisher & Sharma; batched closed-loop runs.
+//!
+//! Units are SI throughout (m, s, kg, rad). See `shared/spec/physics.md` in the project
+//! for the equations and their sign conventions.
+
+#![warn(missing_docs)]
+
+pub mod dynamics;
+pub mod error;
+pub mod integrate;
+pub mod params;
+pub mod state;
+
+pub use dynamics::{Dynamics, ForcesMoments};
+pub use error::{Error, Result};
+pub use params::AircraftParams;
+pub use state::{Inputs, State};

@@ -1,0 +1,254 @@
+//! The 13-value state, the 4 inputs, and the frame and quaternion helpers.
+//!
+//! State layout: `(p_n, p_e, p_d, u, v, w, e0, e1, e2, e3, p, q, r)`: NED position (m),
+//! ground-relative velocity in body axes (m/s), unit attitude quaternion scalar first
+//! (body to NED), body rates (rad/s). nalgebra stores quaternions vector-first; the one
+//! conversion lives in [`quat_of`] and [`set_quat`].
+
+use crate::error::{Error, Result};
+use nalgebra::{Matrix3, SVector, UnitQuaternion, Vector3};
+
+/// The 13-value state vector.
+pub type State = SVector<f64, 13>;
+
+/// Index of `p_n` in [`State`].
+pub const PN: usize = 0;
+/// Index of `p_e`.
+pub const PE: usize = 1;
+/// Index of `p_d`.
+pub const PD: usize = 2;
+/// Index of `u`.
+pub const U: usize = 3;
+/// Index of `v`.
+pub const V: usize = 4;
+/// Index of `w`.
+pub const W: usize = 5;
+/// Index of the quaternion scalar part `e0`.
+pub const E0: usize = 6;
+/// Index of `e1`.
+pub const E1: usize = 7;
+/// Index of `e2`.
+pub const E2: usize = 8;
+/// Index of `e3`.
+pub const E3: usize = 9;
+/// Index of `p`.
+pub const P: usize = 10;
+/// Index of `q`.
+pub const Q: usize = 11;
+/// Index of `r`.
+pub const R: usize = 12;
+
+/// Names of the state entries, in order.
+pub const STATE_NAMES: [&str; 13] = [
+    "p_n", "p_e", "p_d", "u", "v", "w", "e0", "e1", "e2", "e3", "p", "q", "r",
+];
+
+/// Control inputs: surfaces in rad, throttle in [0, 1].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Inputs {
+    /// Elevator, rad.
+    pub delta_e: f64,
+    /// Aileron, rad.
+    pub delta_a: f64,
+    /// Rudder, rad.
+    pub delta_r: f64,
+    /// Throttle, 0..1.
+    pub delta_t: f64,
+}
+
+/// Names of the inputs, in array order.
+pub const INPUT_NAMES: [&str; 4] = ["delta_e", "delta_a", "delta_r", "delta_t"];
+
+impl Inputs {
+    /// From `[delta_e, delta_a, delta_r, delta_t]`.
+    pub fn from_array(a: [f64; 4]) -> Self {
+        Inputs {
+            delta_e: a[0],
+            delta_a: a[1],
+            delta_r: a[2],
+            delta_t: a[3],
+        }
+    }
+
+    /// As `[delta_e, delta_a, delta_r, delta_t]`.
+    pub fn to_array(self) -> [f64; 4] {
+        [self.delta_e, self.delta_a, self.delta_r, self.delta_t]
+    }
+
+    /// Refuse non-finite inputs and throttle outside [0, 1].
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in INPUT_NAMES.iter().zip(self.to_array()) {
+            if !v.is_finite() {
+                return Err(Error::argument(name, v, "a finite number"));
+            }
+        }
+        if !(0.0..=1.0).contains(&self.delta_t) {
+            return Err(Error::argument("delta_t", self.delta_t, "a throttle in [0, 1]"));
+        }
+        Ok(())
+    }
+}
+
+/// The attitude quaternion of a state (body to NED).
+#[inline]
+pub fn quat_of(x: &State) -> UnitQuaternion<f64> {
+    UnitQuaternion::new_normalize(nalgebra::Quaternion::new(x[E0], x[E1], x[E2], x[E3]))
+}
+
+/// Write a quaternion into a state, scalar first.
+#[inline]
+pub fn set_quat(x: &mut State, q: &UnitQuaternion<f64>) {
+    x[E0] = q.w;
+    x[E1] = q.i;
+    x[E2] = q.j;
+    x[E3] = q.k;
+}
+
+/// Rotation matrix body to NED, `R_b^i`, from the (not necessarily normalised) quaternion
+/// entries of a state. Written out so the stepper does not normalise twice.
+#[inline]
+pub fn rotation_body_to_ned(x: &State) -> Matrix3<f64> {
+    let (e0, e1, e2, e3) = (x[E0], x[E1], x[E2], x[E3]);
+    Matrix3::new(
+        e1 * e1 + e0 * e0 - e2 * e2 - e3 * e3,
+        2.0 * (e1 * e2 - e3 * e0),
+        2.0 * (e1 * e3 + e2 * e0),
+        2.0 * (e1 * e2 + e3 * e0),
+        e2 * e2 + e0 * e0 - e1 * e1 - e3 * e3,
+        2.0 * (e2 * e3 - e1 * e0),
+        2.0 * (e1 * e3 - e2 * e0),
+        2.0 * (e2 * e3 + e1 * e0),
+        e3 * e3 + e0 * e0 - e1 * e1 - e2 * e2,
+    )
+}
+
+/// Quaternion (scalar first) from Euler 3-2-1 angles.
+pub fn quat_from_euler(phi: f64, theta: f64, psi: f64) -> [f64; 4] {
+    let (sp, cp) = (0.5 * phi).sin_cos();
+    let (st, ct) = (0.5 * theta).sin_cos();
+    let (ss, cs) = (0.5 * psi).sin_cos();
+    [
+        cs * ct * cp + ss * st * sp,
+        cs * ct * sp - ss * st * cp,
+        cs * st * cp + ss * ct * sp,
+        ss * ct * cp - cs * st * sp,
+    ]
+}
+
+/// Euler 3-2-1 angles `(phi, theta, psi)` from a scalar-first quaternion.
+pub fn euler_from_quat(e: [f64; 4]) -> (f64, f64, f64) {
+    let n = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3]).sqrt();
+    let (e0, e1, e2, e3) = (e[0] / n, e[1] / n, e[2] / n, e[3] / n);
+    let phi = (2.0 * (e0 * e1 + e2 * e3)).atan2(e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2);
+    let theta = (2.0 * (e0 * e2 - e1 * e3)).clamp(-1.0, 1.0).asin();
+    let psi = (2.0 * (e0 * e3 + e1 * e2)).atan2(e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3);
+    (phi, theta, psi)
+}
+
+/// Euler angles of a state.
+#[inline]
+pub fn euler(x: &State) -> (f64, f64, f64) {
+    euler_from_quat([x[E0], x[E1], x[E2], x[E3]])
+}
+
+/// Build a state from position, body velocity, Euler angles and body rates.
+pub fn state_from_euler(
+    pos_ned: Vector3<f64>,
+    uvw: Vector3<f64>,
+    phi: f64,
+    theta: f64,
+    psi: f64,
+    pqr: Vector3<f64>,
+) -> State {
+    let e = quat_from_euler(phi, theta, psi);
+    let mut x = State::zeros();
+    x[PN] = pos_ned.x;
+    x[PE] = pos_ned.y;
+    x[PD] = pos_ned.z;
+    x[U] = uvw.x;
+    x[V] = uvw.y;
+    x[W] = uvw.z;
+    x.as_mut_slice()[E0..=E3].copy_from_slice(&e);
+    x[P] = pqr.x;
+    x[Q] = pqr.y;
+    x[R] = pqr.z;
+    x
+}
+
+/// Refuse a state that cannot be flown: non-finite entries or a (near) zero quaternion.
+pub fn validate_state(x: &State) -> Result<()> {
+    for (i, v) in x.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(Error::State {
+                name: STATE_NAMES[i].into(),
+                reason: format!("must be finite, got {v}"),
+            });
+        }
+    }
+    let n2 = x[E0] * x[E0] + x[E1] * x[E1] + x[E2] * x[E2] + x[E3] * x[E3];
+    if n2 < 1e-12 {
+        return Err(Error::State {
+            name: "e0..e3".into(),
+            reason: "the attitude quaternion has zero norm".into(),
+        });
+    }
+    Ok(())
+}
+
+/// Wrap an angle to (-pi, pi].
+#[inline]
+pub fn wrap_pi(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let mut w = a.rem_euclid(TAU);
+    if w > PI {
+        w -= TAU;
+    }
+    w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn euler_quaternion_round_trip() {
+        for &(phi, theta, psi) in &[
+            (0.1, -0.2, 0.3),
+            (-1.2, 0.7, -2.9),
+            (3.0, -1.4, 1.0),
+            (0.0, 0.0, 3.1),
+        ] {
+            let e = quat_from_euler(phi, theta, psi);
+            let (a, b, c) = euler_from_quat(e);
+            assert!((a - phi).abs() < 1e-12 && (b - theta).abs() < 1e-12);
+            assert!((wrap_pi(c - psi)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn rotation_matches_euler_matrix_of_physics_md() {
+        let (phi, th, ps) = (0.3_f64, -0.25_f64, 1.1_f64);
+        let x = state_from_euler(Vector3::zeros(), Vector3::zeros(), phi, th, ps, Vector3::zeros());
+        let r = rotation_body_to_ned(&x);
+        let (sf, cf) = phi.sin_cos();
+        let (st, ct) = th.sin_cos();
+        let (ss, cs) = ps.sin_cos();
+        let expect = Matrix3::new(
+            ct * cs, sf * st * cs - cf * ss, cf * st * cs + sf * ss, //
+            ct * ss, sf * st * ss + cf * cs, cf * st * ss - sf * cs, //
+            -st, sf * ct, cf * ct,
+        );
+        assert!((r - expect).abs().max() < 1e-14);
+        // nalgebra's quaternion agrees with the hand-written matrix (scalar-first order)
+        let q = quat_of(&x);
+        assert!((q.to_rotation_matrix().into_inner() - expect).abs().max() < 1e-14);
+    }
+
+    #[test]
+    fn wrap_is_half_open() {
+        use std::f64::consts::PI;
+        assert!((wrap_pi(PI) - PI).abs() < 1e-15);
+        assert!((wrap_pi(-PI) - PI).abs() < 1e-15);
+        assert!((wrap_pi(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);
+    }
+}
