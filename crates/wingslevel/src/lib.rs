@@ -10,13 +10,18 @@
 
 #![warn(missing_docs)]
 
+pub mod design;
 pub mod dynamics;
 pub mod error;
 pub mod integrate;
+pub mod linear;
 pub mod params;
 pub mod state;
+pub mod trim;
 
 pub use dynamics::{Dynamics, ForcesMoments};
 pub use error::{Error, Result};
+pub use linear::LinearModel;
 pub use params::AircraftParams;
 pub use state::{Inputs, State};
+pub use trim::{Trim, trim};

@@ -487,7 +487,10 @@ impl AircraftParams {
             ("limits.delta_r_max", self.limits.delta_r_max),
         ] {
             if !(v > 0.0 && v <= std::f64::consts::FRAC_PI_2) {
-                return Err(Error::parameter(name, format!("must be in (0, pi/2], got {v}")));
+                return Err(Error::parameter(
+                    name,
+                    format!("must be in (0, pi/2], got {v}"),
+                ));
             }
         }
         match self.propulsion {
@@ -596,7 +599,10 @@ mod tests {
     #[test]
     fn impossible_values_are_refused() {
         let e = edit(|t| t.replace("m = 11.0", "m = -1.0")).unwrap_err();
-        assert!(matches!(e, Error::Parameter { ref name, .. } if name == "mass.m"), "{e}");
+        assert!(
+            matches!(e, Error::Parameter { ref name, .. } if name == "mass.m"),
+            "{e}"
+        );
         let e = edit(|t| t.replace("jxz = 0.1204", "jxz = 5.0")).unwrap_err();
         assert!(e.to_string().contains("positive definite"), "{e}");
         let e = edit(|t| t.replace("rho = 1.2682", "rho = 0.0")).unwrap_err();

@@ -83,7 +83,11 @@ impl Inputs {
             }
         }
         if !(0.0..=1.0).contains(&self.delta_t) {
-            return Err(Error::argument("delta_t", self.delta_t, "a throttle in [0, 1]"));
+            return Err(Error::argument(
+                "delta_t",
+                self.delta_t,
+                "a throttle in [0, 1]",
+            ));
         }
         Ok(())
     }
@@ -228,15 +232,28 @@ mod tests {
     #[test]
     fn rotation_matches_euler_matrix_of_physics_md() {
         let (phi, th, ps) = (0.3_f64, -0.25_f64, 1.1_f64);
-        let x = state_from_euler(Vector3::zeros(), Vector3::zeros(), phi, th, ps, Vector3::zeros());
+        let x = state_from_euler(
+            Vector3::zeros(),
+            Vector3::zeros(),
+            phi,
+            th,
+            ps,
+            Vector3::zeros(),
+        );
         let r = rotation_body_to_ned(&x);
         let (sf, cf) = phi.sin_cos();
         let (st, ct) = th.sin_cos();
         let (ss, cs) = ps.sin_cos();
         let expect = Matrix3::new(
-            ct * cs, sf * st * cs - cf * ss, cf * st * cs + sf * ss, //
-            ct * ss, sf * st * ss + cf * cs, cf * st * ss - sf * cs, //
-            -st, sf * ct, cf * ct,
+            ct * cs,
+            sf * st * cs - cf * ss,
+            cf * st * cs + sf * ss, //
+            ct * ss,
+            sf * st * ss + cf * cs,
+            cf * st * ss - sf * cs, //
+            -st,
+            sf * ct,
+            cf * ct,
         );
         assert!((r - expect).abs().max() < 1e-14);
         // nalgebra's quaternion agrees with the hand-written matrix (scalar-first order)

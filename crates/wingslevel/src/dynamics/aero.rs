@@ -93,10 +93,10 @@ pub fn aero_forces_moments(
     let (alpha, beta) = (air.alpha, air.beta);
     let (pr, qr, rr) = (pqr.x, pqr.y, pqr.z);
 
-    let lift = qs * (c_lift(p, alpha) + p.lift.c_l_delta_e * u.delta_e)
-        + rs * c * p.lift.c_l_q * qr;
-    let drag = qs * (c_drag(p, ar, alpha) + p.drag.c_d_delta_e * u.delta_e)
-        + rs * c * p.drag.c_d_q * qr;
+    let lift =
+        qs * (c_lift(p, alpha) + p.lift.c_l_delta_e * u.delta_e) + rs * c * p.lift.c_l_q * qr;
+    let drag =
+        qs * (c_drag(p, ar, alpha) + p.drag.c_d_delta_e * u.delta_e) + rs * c * p.drag.c_d_q * qr;
     let (sa, ca) = alpha.sin_cos();
     let fx = -ca * drag + sa * lift;
     let fz = -sa * drag - ca * lift;

@@ -122,7 +122,11 @@ impl Dynamics {
     /// held over the step), then the quaternion renormalised.
     #[inline]
     pub fn step(&self, x: &State, u: &Inputs, wind_ned: &Vector3<f64>) -> State {
-        let mut next = rk4(|s: &SVector<f64, 13>| self.derivatives(s, u, wind_ned), x, self.dt);
+        let mut next = rk4(
+            |s: &SVector<f64, 13>| self.derivatives(s, u, wind_ned),
+            x,
+            self.dt,
+        );
         normalize_quat(&mut next);
         next
     }

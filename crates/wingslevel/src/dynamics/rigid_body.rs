@@ -82,7 +82,11 @@ pub fn gammas(p: &AircraftParams) -> [f64; 9] {
 }
 
 /// Angular acceleration in the Gamma form of eq:rot (symmetric airframe only).
-pub fn omega_dot_gamma_form(p: &AircraftParams, w: &Vector3<f64>, mom: &Vector3<f64>) -> Vector3<f64> {
+pub fn omega_dot_gamma_form(
+    p: &AircraftParams,
+    w: &Vector3<f64>,
+    mom: &Vector3<f64>,
+) -> Vector3<f64> {
     let gm = gammas(p);
     let (pr, q, r) = (w.x, w.y, w.z);
     let (l, m, n) = (mom.x, mom.y, mom.z);
