@@ -1,0 +1,129 @@
+//! `wingslevel.Aircraft`: parameter sets (presets, TOML) with read access to every value.
+
+use crate::errors::BindResult;
+use pyo3::exceptions::{PyAttributeError, PyKeyError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use wingslevel::AircraftParams;
+use wingslevel::params::PRESETS;
+
+/// An aircraft parameter set.
+#[pyclass(name = "Aircraft", module = "wingslevel._core", frozen, from_py_object)]
+#[derive(Clone)]
+pub struct PyAircraft {
+    pub inner: AircraftParams,
+}
+
+fn value_to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        toml::Value::Float(f) => f.into_pyobject(py)?.into_any(),
+        toml::Value::Integer(i) => (*i as f64).into_pyobject(py)?.into_any(),
+        toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
+        toml::Value::Boolean(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        toml::Value::Table(t) => {
+            let d = PyDict::new(py);
+            for (k, x) in t {
+                d.set_item(k, value_to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+        other => other.to_string().into_pyobject(py)?.into_any(),
+    })
+}
+
+impl PyAircraft {
+    fn table(&self) -> toml::Table {
+        match toml::Value::try_from(&self.inner) {
+            Ok(toml::Value::Table(t)) => t,
+            _ => toml::Table::new(),
+        }
+    }
+}
+
+#[pymethods]
+impl PyAircraft {
+    /// A built-in parameter set by name (see `Aircraft.presets()`).
+    #[staticmethod]
+    fn preset(name: &str) -> BindResult<Self> {
+        Ok(PyAircraft {
+            inner: AircraftParams::preset(name)?,
+        })
+    }
+
+    /// Names of the built-in parameter sets.
+    #[staticmethod]
+    fn presets() -> Vec<&'static str> {
+        PRESETS.to_vec()
+    }
+
+    /// Parse and validate a TOML parameter file's text.
+    #[staticmethod]
+    fn from_toml(text: &str) -> BindResult<Self> {
+        Ok(PyAircraft {
+            inner: AircraftParams::from_toml(text)?,
+        })
+    }
+
+    /// The parameter set as TOML text (round-trips through `from_toml`).
+    fn to_toml(&self) -> BindResult<String> {
+        Ok(self.inner.to_toml()?)
+    }
+
+    /// The parameter set as a nested dict `{group: {key: value}}`.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        value_to_py(py, &toml::Value::Table(self.table()))
+    }
+
+    /// Name of the set.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.inner.name
+    }
+
+    /// `aircraft["group.key"]`: one parameter.
+    fn __getitem__<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+        let t = self.table();
+        let (g, k) = key
+            .split_once('.')
+            .ok_or_else(|| PyKeyError::new_err(format!("use 'group.key', got {key:?}")))?;
+        t.get(g)
+            .and_then(|v| v.as_table())
+            .and_then(|tt| tt.get(k))
+            .map(|v| value_to_py(py, v))
+            .unwrap_or_else(|| Err(PyKeyError::new_err(format!("no parameter {key:?}"))))
+    }
+
+    /// Attribute access: a group name gives a dict of that group; a key that is unique
+    /// across groups (for example `jx`, `c_l_alpha`, `c_n_delta_r`) gives its value.
+    fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        let t = self.table();
+        if let Some(v) = t.get(name) {
+            return value_to_py(py, v);
+        }
+        let hits: Vec<(&String, &toml::Value)> = t
+            .iter()
+            .filter_map(|(g, v)| v.as_table().and_then(|tt| tt.get(name)).map(|x| (g, x)))
+            .collect();
+        match hits.as_slice() {
+            [(_, v)] => value_to_py(py, v),
+            [] => Err(PyAttributeError::new_err(format!(
+                "Aircraft has no parameter {name:?}"
+            ))),
+            many => Err(PyAttributeError::new_err(format!(
+                "{name:?} is ambiguous; use one of {}",
+                many.iter()
+                    .map(|(g, _)| format!("aircraft[\"{g}.{name}\"]"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))),
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Aircraft(name={:?})", self.inner.name)
+    }
+
+    fn __eq__(&self, other: &Self) -> bool {
+        self.inner == other.inner
+    }
+}

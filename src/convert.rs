@@ -1,0 +1,84 @@
+//! numpy <-> core conversions with shape and value checks that name the argument.
+
+use numpy::{PyArrayLike1, PyArrayLike2, AllowTypeChange, PyArray1};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use wingslevel::state::{self, Inputs, State};
+use nalgebra::Vector3;
+
+/// A 1-D float array of exactly `n` finite values.
+pub fn vec_n<const N: usize>(name: &str, a: &PyArrayLike1<'_, f64, AllowTypeChange>) -> PyResult<[f64; N]> {
+    let view = a.as_array();
+    if view.len() != N {
+        return Err(PyValueError::new_err(format!(
+            "`{name}` must have shape ({N},), got shape ({},)",
+            view.len()
+        )));
+    }
+    let mut out = [0.0; N];
+    for (i, v) in view.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "`{name}`[{i}] must be finite, got {v}"
+            )));
+        }
+        out[i] = *v;
+    }
+    Ok(out)
+}
+
+/// A state from a 13-vector.
+pub fn state_arg(a: &PyArrayLike1<'_, f64, AllowTypeChange>) -> PyResult<State> {
+    let v = vec_n::<13>("state", a)?;
+    let x = State::from_column_slice(&v);
+    state::validate_state(&x).map_err(crate::errors::BindError)?;
+    Ok(x)
+}
+
+/// Inputs from a 4-vector.
+pub fn inputs_arg(a: &PyArrayLike1<'_, f64, AllowTypeChange>) -> PyResult<Inputs> {
+    let u = Inputs::from_array(vec_n::<4>("inputs", a)?);
+    u.validate().map_err(crate::errors::BindError)?;
+    Ok(u)
+}
+
+/// A NED wind 3-vector, zero when absent.
+pub fn wind_arg(a: Option<&PyArrayLike1<'_, f64, AllowTypeChange>>) -> PyResult<Vector3<f64>> {
+    match a {
+        None => Ok(Vector3::zeros()),
+        Some(a) => Ok(Vector3::from(vec_n::<3>("wind_ned", a)?)),
+    }
+}
+
+/// A 2-D array of shape (n, cols) copied into a row-major Vec, checked finite.
+pub fn matrix_rows(
+    name: &str,
+    a: &PyArrayLike2<'_, f64, AllowTypeChange>,
+    cols: usize,
+) -> PyResult<(usize, Vec<f64>)> {
+    let view = a.as_array();
+    let (n, c) = view.dim();
+    if c != cols {
+        return Err(PyValueError::new_err(format!(
+            "`{name}` must have shape (N, {cols}), got ({n}, {c})"
+        )));
+    }
+    let data: Vec<f64> = match view.as_slice() {
+        Some(s) => s.to_vec(),
+        None => view.iter().copied().collect(),
+    };
+    if let Some(i) = data.iter().position(|v| !v.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "`{name}`[{}, {}] must be finite, got {}",
+            i / cols,
+            i % cols,
+            data[i]
+        )));
+    }
+    Ok((n, data))
+}
+
+/// A new 1-D numpy array from a slice.
+pub fn to_py1<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, v)
+}

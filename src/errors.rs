@@ -1,0 +1,45 @@
+//! Mapping of core errors to the Python exceptions of `wingslevel.errors`.
+
+use pyo3::PyErr;
+use pyo3::import_exception;
+use wingslevel::Error;
+
+import_exception!(wingslevel.errors, ParameterError);
+import_exception!(wingslevel.errors, StateError);
+import_exception!(wingslevel.errors, SimulationDiverged);
+import_exception!(wingslevel.errors, SynthesisError);
+
+/// Local newtype so that `?` converts core errors into Python exceptions.
+pub struct BindError(pub Error);
+
+impl From<Error> for BindError {
+    fn from(e: Error) -> Self {
+        BindError(e)
+    }
+}
+
+impl From<BindError> for PyErr {
+    fn from(e: BindError) -> PyErr {
+        let msg = e.0.to_string();
+        match e.0 {
+            Error::Parameter { .. } | Error::ParameterFile(_) | Error::UnknownPreset { .. } => {
+                ParameterError::new_err(msg)
+            }
+            Error::Argument { .. } => pyo3::exceptions::PyValueError::new_err(msg),
+            Error::State { .. } => StateError::new_err(msg),
+            Error::Diverged { .. } => SimulationDiverged::new_err(msg),
+            Error::Synthesis(_) => SynthesisError::new_err(msg),
+        }
+    }
+}
+
+/// Result alias for binding functions.
+pub type BindResult<T> = Result<T, BindError>;
+
+/// Run core work with the interpreter detached and map its error.
+pub fn detached<T: Send>(
+    py: pyo3::Python<'_>,
+    f: impl FnOnce() -> wingslevel::Result<T> + Send,
+) -> pyo3::PyResult<T> {
+    py.detach(f).map_err(|e| BindError(e).into())
+}
