@@ -12,6 +12,7 @@
 
 pub mod dynamics;
 pub mod error;
+pub mod image;
 pub mod integrate;
 pub mod params;
 pub mod state;
