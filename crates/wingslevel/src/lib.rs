@@ -13,6 +13,7 @@
 pub mod design;
 pub mod dynamics;
 pub mod error;
+pub mod image;
 pub mod integrate;
 pub mod linear;
 pub mod params;
