@@ -15,6 +15,7 @@ pub mod error;
 pub mod integrate;
 pub mod params;
 pub mod state;
+pub mod wind;
 
 pub use dynamics::{Dynamics, ForcesMoments};
 pub use error::{Error, Result};
