@@ -194,7 +194,9 @@ fn nalgebra_to_py<'py, const R: usize, const C: usize>(
     py: Python<'py>,
     m: &nalgebra::SMatrix<f64, R, C>,
 ) -> Bound<'py, PyArray2<f64>> {
-    let rows: Vec<Vec<f64>> = (0..R).map(|i| (0..C).map(|j| m[(i, j)]).collect()).collect();
+    let rows: Vec<Vec<f64>> = (0..R)
+        .map(|i| (0..C).map(|j| m[(i, j)]).collect())
+        .collect();
     let a = numpy::ndarray::Array2::from_shape_fn((R, C), |(i, j)| rows[i][j]);
     a.to_pyarray(py)
 }

@@ -1,13 +1,16 @@
 //! numpy <-> core conversions with shape and value checks that name the argument.
 
-use numpy::{PyArrayLike1, PyArrayLike2, AllowTypeChange, PyArray1};
+use nalgebra::Vector3;
+use numpy::{AllowTypeChange, PyArray1, PyArrayLike1, PyArrayLike2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use wingslevel::state::{self, Inputs, State};
-use nalgebra::Vector3;
 
 /// A 1-D float array of exactly `n` finite values.
-pub fn vec_n<const N: usize>(name: &str, a: &PyArrayLike1<'_, f64, AllowTypeChange>) -> PyResult<[f64; N]> {
+pub fn vec_n<const N: usize>(
+    name: &str,
+    a: &PyArrayLike1<'_, f64, AllowTypeChange>,
+) -> PyResult<[f64; N]> {
     let view = a.as_array();
     if view.len() != N {
         return Err(PyValueError::new_err(format!(

@@ -3,13 +3,15 @@
 use crate::aircraft::PyAircraft;
 use crate::convert::{inputs_arg, matrix_rows, state_arg, to_py1, wind_arg};
 use crate::errors::BindResult;
-use numpy::{AllowTypeChange, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods, PyReadwriteArray2};
+use nalgebra::Vector3;
+use numpy::{
+    AllowTypeChange, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods, PyReadwriteArray2,
+};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use wingslevel::state::{Inputs, State};
 use wingslevel::Dynamics;
-use nalgebra::Vector3;
+use wingslevel::state::{Inputs, State};
 
 /// The 6-DOF aircraft model with a fixed RK4 step.
 #[pyclass(name = "Dynamics", module = "wingslevel._core", frozen, from_py_object)]
@@ -105,7 +107,10 @@ impl PyDynamics {
         let x = state_arg(&state)?;
         let u = inputs_arg(&inputs)?;
         let w = wind_arg(wind_ned.as_ref())?;
-        Ok(to_py1(py, &self.inner.forces_moments(&x, &u, &w).to_array()))
+        Ok(to_py1(
+            py,
+            &self.inner.forces_moments(&x, &u, &w).to_array(),
+        ))
     }
 
     /// Time derivative of the 13-value state.
@@ -148,7 +153,10 @@ impl PyDynamics {
         let x = state_arg(&state)?;
         let u = inputs_arg(&inputs)?;
         let w = wind_arg(wind_ned.as_ref())?;
-        let next = self.inner.step_checked(&x, &u, &w).map_err(crate::errors::BindError)?;
+        let next = self
+            .inner
+            .step_checked(&x, &u, &w)
+            .map_err(crate::errors::BindError)?;
         Ok(to_py1(py, next.as_slice()))
     }
 
@@ -184,9 +192,9 @@ impl PyDynamics {
                     "`states` must be a float64 numpy array of shape (N, 13) for inplace=True",
                 )
             })?;
-            let mut rw: PyReadwriteArray2<f64> = arr.try_readwrite().map_err(|e| {
-                PyValueError::new_err(format!("`states` is not writeable: {e}"))
-            })?;
+            let mut rw: PyReadwriteArray2<f64> = arr
+                .try_readwrite()
+                .map_err(|e| PyValueError::new_err(format!("`states` is not writeable: {e}")))?;
             let (n, c) = rw.as_array().dim();
             if c != 13 || n != nu {
                 return Err(PyValueError::new_err(format!(
@@ -225,6 +233,10 @@ impl PyDynamics {
     }
 
     fn __repr__(&self) -> String {
-        format!("Dynamics(aircraft={:?}, dt={})", self.inner.params().name, self.inner.dt())
+        format!(
+            "Dynamics(aircraft={:?}, dt={})",
+            self.inner.params().name,
+            self.inner.dt()
+        )
     }
 }

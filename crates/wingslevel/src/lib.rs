@@ -19,6 +19,7 @@ pub mod linear;
 pub mod params;
 pub mod state;
 pub mod trim;
+pub mod wind;
 
 pub use dynamics::{Dynamics, ForcesMoments};
 pub use error::{Error, Result};
