@@ -12,11 +12,13 @@
 
 pub mod dynamics;
 pub mod error;
+pub mod guidance;
 pub mod integrate;
 pub mod params;
 pub mod state;
 
 pub use dynamics::{Dynamics, ForcesMoments};
 pub use error::{Error, Result};
+pub use guidance::{Follower, PathCommand, PathManager, Plan};
 pub use params::AircraftParams;
 pub use state::{Inputs, State};
