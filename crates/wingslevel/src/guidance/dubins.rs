@@ -85,7 +85,7 @@ const SWEEP_EPS: f64 = 1e-9;
 
 fn sweep(a: f64) -> f64 {
     let s = a.rem_euclid(TAU);
-    if s > TAU - SWEEP_EPS || s < SWEEP_EPS {
+    if !(SWEEP_EPS..=TAU - SWEEP_EPS).contains(&s) {
         0.0
     } else {
         s

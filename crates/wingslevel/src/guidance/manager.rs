@@ -151,17 +151,16 @@ fn waypoint_segments(
         }
     }
     let trim_at = |j: usize| corner(j).map_or(0.0, |c| c.trim);
-    for i in 0..nlegs {
+    for (i, &l) in len.iter().enumerate() {
         let j = (i + 1) % n;
         let needed = trim_at(i) + trim_at(j);
-        if needed > len[i] + 1e-9 {
+        if needed > l + 1e-9 {
             return Err(Error::argument(
                 "radius_m",
                 radius.unwrap_or(0.0),
                 &format!(
                     "a fillet radius whose arcs fit the legs: leg {i} (waypoint {i} to {j}) \
-                     is {:.1} m long but its fillets need {needed:.1} m",
-                    len[i]
+                     is {l:.1} m long but its fillets need {needed:.1} m"
                 ),
             ));
         }

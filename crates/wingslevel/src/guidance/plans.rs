@@ -1,4 +1,4 @@
-//! Flight plans: what the [`PathManager`](super::PathManager) takes, and builders for the
+//! Flight plans: what the [`PathManager`] takes, and builders for the
 //! paper's flight plans with their sizes as parameters.
 //!
 //! Builder defaults suit the 25 m/s Aerosonde at 150 m AGL (the paper's flight-test
