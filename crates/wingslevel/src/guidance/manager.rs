@@ -479,4 +479,49 @@ mod tests {
     fn manager_is_send_sync_clone() {
         assert_send_sync::<PathManager>();
     }
+
+    #[test]
+    fn fillets_are_tangent_to_both_legs() {
+        use crate::guidance::{lateral_error, line_errors};
+        let r = 80.0;
+        for deg in [
+            -170.0f64, -120.0, -90.0, -30.0, -1.0, 1.0, 45.0, 90.0, 135.0, 170.0,
+        ] {
+            let t = deg.to_radians();
+            let pts = vec![
+                Vector3::new(0.0, 0.0, 0.0),
+                Vector3::new(3000.0, 0.0, 0.0),
+                Vector3::new(3000.0 + 3000.0 * t.cos(), 3000.0 * t.sin(), 0.0),
+            ];
+            let (segs, _) =
+                waypoint_segments(&pts, WaypointMode::Fillets { radius_m: r }, false).unwrap();
+            let kinds: Vec<_> = segs.iter().map(|s| s.kind).collect();
+            assert_eq!(
+                kinds,
+                [SegmentKind::Line, SegmentKind::Fillet, SegmentKind::Line]
+            );
+            let Path::Orbit { center, lambda, .. } = segs[1].path else {
+                panic!()
+            };
+            assert_eq!(lambda, t.signum(), "right turns are clockwise");
+            for line in [segs[0].path, segs[2].path] {
+                let Path::Line { origin, dir } = line else {
+                    panic!()
+                };
+                // centre on the turning side, one radius from the line
+                let (_, e) = line_errors(&origin, &dir, &center);
+                assert!((e - lambda * r).abs() < 1e-6, "{deg}: {e}");
+            }
+            let SegmentEnd::HalfPlane { point: entry, .. } = segs[0].end else {
+                panic!()
+            };
+            let SegmentEnd::HalfPlane { point: exit, .. } = segs[1].end else {
+                panic!()
+            };
+            assert!(lateral_error(&segs[1].path, &entry).abs() < 1e-6);
+            assert!(lateral_error(&segs[1].path, &exit).abs() < 1e-6);
+            assert!(lateral_error(&segs[0].path, &entry).abs() < 1e-6);
+            assert!(lateral_error(&segs[2].path, &exit).abs() < 1e-6);
+        }
+    }
 }
