@@ -201,18 +201,21 @@ pub struct DesignSpec {
 }
 
 impl Default for DesignSpec {
-    /// Targets that fly the Aerosonde well at 25 m/s (see physics.md's design notes:
-    /// a stiff roll loop at about 10 rad/s keeps RATC's bank small).
+    /// Targets that fly the Aerosonde well at 25 m/s. A stiff roll loop (15 rad/s) keeps
+    /// RATC's standing bank error small while the ailerons cancel `C_ell_beta beta` in a
+    /// skid; the heading loop (6 rad/s) must be fast enough for `k_p_psi` to overpower the
+    /// weathercock term `C_n_beta beta` that eq:gen51 treats as a disturbance, yet stay
+    /// below the roll loop (the paper's flight-3 lesson). Measured with the `fly` example.
     fn default() -> Self {
         DesignSpec {
             roll: LoopSpec {
-                omega_n: 10.0,
+                omega_n: 15.0,
                 zeta: 0.707,
             },
             course_zeta: 1.0,
             w_chi: 10.0,
             heading: LoopSpec {
-                omega_n: 1.0,
+                omega_n: 6.0,
                 zeta: 0.9,
             },
             sideslip: LoopSpec {

@@ -10,19 +10,23 @@
 
 #![warn(missing_docs)]
 
+pub mod autopilot;
 pub mod design;
 pub mod dynamics;
 pub mod error;
+pub mod guidance;
 pub mod image;
 pub mod integrate;
 pub mod linear;
 pub mod params;
+pub mod sim;
 pub mod state;
 pub mod trim;
 pub mod wind;
 
 pub use dynamics::{Dynamics, ForcesMoments};
 pub use error::{Error, Result};
+pub use guidance::{Follower, PathCommand, PathManager, Plan};
 pub use linear::LinearModel;
 pub use params::AircraftParams;
 pub use state::{Inputs, State};

@@ -21,7 +21,14 @@ impl Integrator {
     /// Integrate `error` over `dt`, unless `saturated_sign` (the sign of a saturated output,
     /// 0 when not saturated) matches the sign of `error * gain_sign`.
     #[inline]
-    pub fn update(&mut self, error: f64, dt: f64, limit: f64, saturated_sign: f64, gain_sign: f64) -> f64 {
+    pub fn update(
+        &mut self,
+        error: f64,
+        dt: f64,
+        limit: f64,
+        saturated_sign: f64,
+        gain_sign: f64,
+    ) -> f64 {
         let grows = (error * gain_sign).signum();
         if saturated_sign == 0.0 || grows != saturated_sign {
             self.value += 0.5 * dt * (error + self.prev);

@@ -1,0 +1,113 @@
+//! The flat gain set every autopilot reads: synthesised from a linear model
+//! ([`Gains::from_design`]) or supplied by the user.
+
+use crate::design::GainSet;
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// Every gain of the lateral and longitudinal loops. Signs follow the plant coefficients
+/// (for the Aerosonde the RATC heading gains are negative because `a_psi2 < 0`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gains {
+    /// Roll PD proportional gain (aileron per rad of bank error).
+    pub roll_kp: f64,
+    /// Roll rate gain.
+    pub roll_kd: f64,
+    /// Optional roll integral gain (0 = the paper's PD).
+    pub roll_ki: f64,
+    /// AOTC course PI proportional gain (bank per rad of course error).
+    pub course_kp: f64,
+    /// AOTC course integral gain.
+    pub course_ki: f64,
+    /// RATC heading PD proportional gain (rudder per rad of heading error), eq:gen61c.
+    pub heading_kp: f64,
+    /// RATC heading rate gain, eq:gen61c.
+    pub heading_kd: f64,
+    /// AOTC sideslip-hold proportional gain (rudder per rad of -beta).
+    pub sideslip_kp: f64,
+    /// AOTC sideslip-hold integral gain.
+    pub sideslip_ki: f64,
+    /// AOTC yaw-damper gain (rudder per rad/s of washed-out yaw rate).
+    pub yaw_damper_kr: f64,
+    /// Yaw-damper washout pole, rad/s.
+    pub yaw_damper_pole: f64,
+    /// Pitch PD proportional gain.
+    pub pitch_kp: f64,
+    /// Pitch rate gain.
+    pub pitch_kd: f64,
+    /// Altitude PI proportional gain (pitch per m).
+    pub altitude_kp: f64,
+    /// Altitude integral gain.
+    pub altitude_ki: f64,
+    /// Airspeed PI proportional gain (throttle per m/s).
+    pub airspeed_kp: f64,
+    /// Airspeed integral gain.
+    pub airspeed_ki: f64,
+}
+
+impl Gains {
+    /// Flatten a synthesised [`GainSet`]. The yaw damper (not a second-order design) uses
+    /// Beard & McLain's Aerosonde values, k_r = 0.2 with the sign of `-a_psi2`, washout 0.45.
+    pub fn from_design(g: &GainSet, a_psi2: f64) -> Self {
+        Gains {
+            roll_kp: g.roll.gains.kp,
+            roll_kd: g.roll.gains.kd,
+            roll_ki: 0.0,
+            course_kp: g.course.gains.kp,
+            course_ki: g.course.gains.ki,
+            heading_kp: g.heading.gains.kp,
+            heading_kd: g.heading.gains.kd,
+            sideslip_kp: g.sideslip.gains.kp,
+            sideslip_ki: g.sideslip.gains.ki,
+            yaw_damper_kr: -0.2 * a_psi2.signum(),
+            yaw_damper_pole: 0.45,
+            pitch_kp: g.pitch.gains.kp,
+            pitch_kd: g.pitch.gains.kd,
+            altitude_kp: g.altitude.gains.kp,
+            altitude_ki: g.altitude.gains.ki,
+            airspeed_kp: g.airspeed.gains.kp,
+            airspeed_ki: g.airspeed.gains.ki,
+        }
+    }
+
+    /// All gains as (name, value), in declaration order.
+    pub fn named(&self) -> [(&'static str, f64); 17] {
+        [
+            ("roll_kp", self.roll_kp),
+            ("roll_kd", self.roll_kd),
+            ("roll_ki", self.roll_ki),
+            ("course_kp", self.course_kp),
+            ("course_ki", self.course_ki),
+            ("heading_kp", self.heading_kp),
+            ("heading_kd", self.heading_kd),
+            ("sideslip_kp", self.sideslip_kp),
+            ("sideslip_ki", self.sideslip_ki),
+            ("yaw_damper_kr", self.yaw_damper_kr),
+            ("yaw_damper_pole", self.yaw_damper_pole),
+            ("pitch_kp", self.pitch_kp),
+            ("pitch_kd", self.pitch_kd),
+            ("altitude_kp", self.altitude_kp),
+            ("altitude_ki", self.altitude_ki),
+            ("airspeed_kp", self.airspeed_kp),
+            ("airspeed_ki", self.airspeed_ki),
+        ]
+    }
+
+    /// Refuse non-finite gains and a negative washout pole.
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in self.named() {
+            if !v.is_finite() {
+                return Err(Error::argument(name, v, "a finite gain"));
+            }
+        }
+        if self.yaw_damper_pole < 0.0 {
+            return Err(Error::argument(
+                "yaw_damper_pole",
+                self.yaw_damper_pole,
+                "a washout pole >= 0 rad/s",
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,379 @@
+//! Autopilots: AOTC (aileron-only trajectory correction), RATC (rudder augmented
+//! trajectory correction, the paper's scheme) and the blend between them, sharing one
+//! longitudinal channel and the optional course-command slewing.
+//!
+//! The lateral law, with `kappa` the share of the course correction given to the rudder
+//! (0 = AOTC, 1 = RATC):
+//! - course error `e_chi = wrap(chi_c - chi)` (after slewing);
+//! - bank command `phi_c = (1 - kappa) * sat(kp_chi e_chi + ki_chi int e_chi, phi_max)`;
+//! - aileron `delta_a = delta_a* + kp_phi (phi_c - phi) - kd_phi p (+ ki_phi int)`;
+//! - rudder `delta_r = delta_r* + kappa (kp_psi wrap(psi_c - psi) - kd_psi r) +
+//!   (1 - kappa) delta_r_aotc`, with `psi_c = chi_c` (eq:gen81) and `delta_r_aotc` a yaw
+//!   damper or a sideslip hold.
+
+pub mod gains;
+pub mod longitudinal;
+pub mod pid;
+pub mod slew;
+
+pub use gains::Gains;
+pub use slew::SlewConfig;
+
+use crate::design::{DesignSpec, synthesize};
+use crate::dynamics::{AirData, Dynamics};
+use crate::error::{Error, Result};
+use crate::linear::LinearModel;
+use crate::params::AircraftParams;
+use crate::state::{self, State, wrap_pi};
+use crate::trim::{Trim, trim};
+use longitudinal::{LonLimits, LonTrim, Longitudinal};
+use nalgebra::Vector3;
+use pid::{Integrator, Washout, sat, sat_sign};
+use slew::Slew;
+
+/// What the AOTC rudder does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AotcRudder {
+    /// Washed-out yaw-rate damper (Beard & McLain 2nd ed.).
+    #[default]
+    YawDamper,
+    /// Sideslip hold PI towards beta = 0.
+    SideslipHold,
+}
+
+/// Autopilot settings other than gains.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AutopilotConfig {
+    /// Share of the course correction given to the rudder heading loop (0 AOTC, 1 RATC).
+    pub kappa: f64,
+    /// Rudder law of the AOTC share.
+    pub aotc_rudder: AotcRudder,
+    /// Bank-command limit, rad.
+    pub phi_max: f64,
+    /// Pitch-command limit about trim, rad.
+    pub theta_max: f64,
+    /// Course-command slewing, if on.
+    pub slew: Option<SlewConfig>,
+}
+
+impl AutopilotConfig {
+    /// AOTC: bank to steer, rudder as yaw damper.
+    pub fn aotc() -> Self {
+        AutopilotConfig {
+            kappa: 0.0,
+            aotc_rudder: AotcRudder::YawDamper,
+            phi_max: 45f64.to_radians(),
+            theta_max: 20f64.to_radians(),
+            slew: None,
+        }
+    }
+
+    /// RATC: wings held level, rudder steers the heading.
+    pub fn ratc() -> Self {
+        AutopilotConfig {
+            kappa: 1.0,
+            ..Self::aotc()
+        }
+    }
+
+    /// A blend with share `kappa` in [0, 1] on the rudder.
+    pub fn blended(kappa: f64) -> Result<Self> {
+        let c = AutopilotConfig {
+            kappa,
+            ..Self::aotc()
+        };
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// Refuse out-of-range settings.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.kappa.is_finite() && (0.0..=1.0).contains(&self.kappa)) {
+            return Err(Error::argument(
+                "kappa",
+                self.kappa,
+                "a rudder share in [0, 1]",
+            ));
+        }
+        if !(self.phi_max > 0.0 && self.phi_max < 1.5) {
+            return Err(Error::argument(
+                "phi_max",
+                self.phi_max,
+                "a bank limit in (0, 1.5) rad",
+            ));
+        }
+        if !(self.theta_max > 0.0 && self.theta_max < 1.0) {
+            return Err(Error::argument(
+                "theta_max",
+                self.theta_max,
+                "a pitch limit in (0, 1) rad",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The measurements the autopilot uses (all exact: no sensor model).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measured {
+    /// Bank, rad.
+    pub phi: f64,
+    /// Pitch, rad.
+    pub theta: f64,
+    /// Heading, rad.
+    pub psi: f64,
+    /// Body rates, rad/s.
+    pub p: f64,
+    /// Pitch rate.
+    pub q: f64,
+    /// Yaw rate.
+    pub r: f64,
+    /// Airspeed, m/s.
+    pub va: f64,
+    /// Sideslip, rad.
+    pub beta: f64,
+    /// Course over ground, rad.
+    pub chi: f64,
+    /// Ground speed, m/s.
+    pub vg: f64,
+    /// Altitude, m (positive up).
+    pub h: f64,
+}
+
+impl Measured {
+    /// From a state and its air data.
+    #[inline]
+    pub fn from_state(x: &State, air: &AirData) -> Self {
+        let (phi, theta, psi) = state::euler(x);
+        let v =
+            state::rotation_body_to_ned(x) * Vector3::new(x[state::U], x[state::V], x[state::W]);
+        Measured {
+            phi,
+            theta,
+            psi,
+            p: x[state::P],
+            q: x[state::Q],
+            r: x[state::R],
+            va: air.va,
+            beta: air.beta,
+            chi: v.y.atan2(v.x),
+            vg: (v.x * v.x + v.y * v.y).sqrt(),
+            h: -x[state::PD],
+        }
+    }
+}
+
+/// Commands and inputs of one autopilot update.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ApOutput {
+    /// Surface and throttle commands.
+    pub inputs: crate::state::Inputs,
+    /// Course command after slewing, rad.
+    pub chi_c: f64,
+    /// Bank command, rad.
+    pub phi_c: f64,
+    /// Heading command of the rudder loop, rad.
+    pub psi_c: f64,
+    /// Pitch command, rad.
+    pub theta_c: f64,
+}
+
+/// Trim references of the autopilot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TrimRef {
+    lon: LonTrim,
+    delta_a: f64,
+    delta_r: f64,
+}
+
+/// A lateral + longitudinal autopilot with its integrator and filter states.
+#[derive(Debug, Clone)]
+pub struct Autopilot {
+    gains: Gains,
+    cfg: AutopilotConfig,
+    lon_lim: LonLimits,
+    delta_a_max: f64,
+    delta_r_max: f64,
+    trim: TrimRef,
+    course_int: Integrator,
+    roll_int: Integrator,
+    beta_int: Integrator,
+    washout: Washout,
+    lon: Longitudinal,
+    slew: Slew,
+}
+
+impl Autopilot {
+    /// An autopilot with user-supplied (or synthesised) `gains`, flying about `trim`.
+    pub fn new(
+        gains: Gains,
+        cfg: AutopilotConfig,
+        params: &AircraftParams,
+        trim: &Trim,
+    ) -> Result<Self> {
+        gains.validate()?;
+        cfg.validate()?;
+        Ok(Autopilot {
+            gains,
+            cfg,
+            lon_lim: LonLimits {
+                theta_max: cfg.theta_max,
+                delta_e_max: params.limits.delta_e_max,
+            },
+            delta_a_max: params.limits.delta_a_max,
+            delta_r_max: params.limits.delta_r_max,
+            trim: TrimRef {
+                lon: LonTrim {
+                    theta: trim.theta,
+                    delta_e: trim.inputs.delta_e,
+                    delta_t: trim.inputs.delta_t,
+                },
+                delta_a: trim.inputs.delta_a,
+                delta_r: trim.inputs.delta_r,
+            },
+            course_int: Integrator::default(),
+            roll_int: Integrator::default(),
+            beta_int: Integrator::default(),
+            washout: Washout::default(),
+            lon: Longitudinal::default(),
+            slew: Slew::default(),
+        })
+    }
+
+    /// Trim at `va` (straight and level), linearise, synthesise every loop from `spec`.
+    pub fn design(
+        dynm: &Dynamics,
+        va: f64,
+        spec: &DesignSpec,
+        cfg: AutopilotConfig,
+    ) -> Result<Self> {
+        let t = trim(dynm, va, 0.0, f64::INFINITY)?;
+        let lin = LinearModel::new(dynm, &t);
+        let gs = synthesize(&lin, spec, dynm.params().air.g)?;
+        Self::new(Gains::from_design(&gs, lin.a_psi2), cfg, dynm.params(), &t)
+    }
+
+    /// The gains in use.
+    pub fn gains(&self) -> &Gains {
+        &self.gains
+    }
+
+    /// The settings in use.
+    pub fn config(&self) -> &AutopilotConfig {
+        &self.cfg
+    }
+
+    /// Zero every integrator and filter (start of a new run).
+    pub fn reset(&mut self) {
+        self.course_int.reset();
+        self.roll_int.reset();
+        self.beta_int.reset();
+        self.washout.reset();
+        self.lon.reset();
+        self.slew.reset();
+    }
+
+    /// One update: course `chi_c` (rad), altitude `h_c` (m, up) and airspeed `va_c` commands.
+    #[inline]
+    pub fn update(&mut self, chi_c: f64, h_c: f64, va_c: f64, m: &Measured, dt: f64) -> ApOutput {
+        let g = &self.gains;
+        let kappa = self.cfg.kappa;
+        let chi_s = match &self.cfg.slew {
+            Some(cfg) => self.slew.update(chi_c, cfg, dt),
+            None => chi_c,
+        };
+        let e_chi = wrap_pi(chi_s - m.chi);
+
+        // Bank channel (the AOTC share).
+        let phi_c = if kappa < 1.0 {
+            let raw = g.course_kp * e_chi + g.course_ki * self.course_int.value;
+            let lim = if g.course_ki.abs() > 0.0 {
+                self.cfg.phi_max / g.course_ki.abs()
+            } else {
+                0.0
+            };
+            let ss = sat_sign(raw, self.cfg.phi_max);
+            let i = self
+                .course_int
+                .update(e_chi, dt, lim, ss, g.course_ki.signum());
+            (1.0 - kappa) * sat(g.course_kp * e_chi + g.course_ki * i, self.cfg.phi_max)
+        } else {
+            0.0
+        };
+
+        // Roll loop.
+        let e_phi = wrap_pi(phi_c - m.phi);
+        let roll_i = if g.roll_ki != 0.0 {
+            let raw = self.trim.delta_a + g.roll_kp * e_phi - g.roll_kd * m.p
+                + g.roll_ki * self.roll_int.value;
+            let ss = sat_sign(raw, self.delta_a_max);
+            let lim = self.delta_a_max / g.roll_ki.abs();
+            g.roll_ki * self.roll_int.update(e_phi, dt, lim, ss, g.roll_ki.signum())
+        } else {
+            0.0
+        };
+        let delta_a = sat(
+            self.trim.delta_a + g.roll_kp * e_phi - g.roll_kd * m.p + roll_i,
+            self.delta_a_max,
+        );
+
+        // Rudder: heading PD share plus the AOTC rudder share.
+        let psi_c = chi_s;
+        let r_ratc = if kappa > 0.0 {
+            g.heading_kp * wrap_pi(psi_c - m.psi) - g.heading_kd * m.r
+        } else {
+            0.0
+        };
+        let r_aotc = if kappa < 1.0 {
+            match self.cfg.aotc_rudder {
+                AotcRudder::YawDamper => {
+                    g.yaw_damper_kr * self.washout.update(m.r, g.yaw_damper_pole, dt)
+                }
+                AotcRudder::SideslipHold => {
+                    let lim = if g.sideslip_ki.abs() > 0.0 {
+                        self.delta_r_max / g.sideslip_ki.abs()
+                    } else {
+                        0.0
+                    };
+                    let raw = -g.sideslip_kp * m.beta + g.sideslip_ki * self.beta_int.value;
+                    let ss = sat_sign(raw, self.delta_r_max);
+                    let i = self
+                        .beta_int
+                        .update(-m.beta, dt, lim, ss, g.sideslip_ki.signum());
+                    -g.sideslip_kp * m.beta + g.sideslip_ki * i
+                }
+            }
+        } else {
+            0.0
+        };
+        let delta_r = sat(
+            self.trim.delta_r + kappa * r_ratc + (1.0 - kappa) * r_aotc,
+            self.delta_r_max,
+        );
+
+        let lon = self.lon.update(
+            g,
+            &self.lon_lim,
+            &self.trim.lon,
+            h_c,
+            va_c,
+            m.h,
+            m.va,
+            m.theta,
+            m.q,
+            dt,
+        );
+        ApOutput {
+            inputs: crate::state::Inputs {
+                delta_e: lon.delta_e,
+                delta_a,
+                delta_r,
+                delta_t: lon.delta_t,
+            },
+            chi_c: chi_s,
+            phi_c,
+            psi_c,
+            theta_c: lon.theta_c,
+        }
+    }
+}
