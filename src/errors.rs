@@ -35,11 +35,3 @@ impl From<BindError> for PyErr {
 
 /// Result alias for binding functions.
 pub type BindResult<T> = Result<T, BindError>;
-
-/// Run core work with the interpreter detached and map its error.
-pub fn detached<T: Send>(
-    py: pyo3::Python<'_>,
-    f: impl FnOnce() -> wingslevel::Result<T> + Send,
-) -> pyo3::PyResult<T> {
-    py.detach(f).map_err(|e| BindError(e).into())
-}

@@ -3,6 +3,7 @@
 
 mod aircraft;
 mod analysis;
+mod closedloop;
 mod convert;
 mod dynamics;
 mod errors;
@@ -21,5 +22,16 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analysis::linear_model, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::ratc_gains, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::roll_gains, m)?)?;
+    m.add_class::<closedloop::PyPlan>()?;
+    m.add_class::<closedloop::PyWind>()?;
+    m.add_class::<closedloop::PyAutopilotSpec>()?;
+    m.add_class::<closedloop::PySimulator>()?;
+    m.add_function(wrap_pyfunction!(closedloop::plan_figure_eight, m)?)?;
+    m.add_function(wrap_pyfunction!(closedloop::plan_circle, m)?)?;
+    m.add_function(wrap_pyfunction!(closedloop::plan_rectangle, m)?)?;
+    m.add_function(wrap_pyfunction!(closedloop::plan_waypoints, m)?)?;
+    m.add_function(wrap_pyfunction!(closedloop::plan_dubins, m)?)?;
+    m.add_function(wrap_pyfunction!(closedloop::autopilot_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(closedloop::run_batch, m)?)?;
     Ok(())
 }

@@ -9,11 +9,15 @@ Units are SI (m, s, kg, rad) everywhere; degrees appear only in printed tables a
 
 from __future__ import annotations
 
+from wingslevel import autopilots, plans
 from wingslevel._core import (
     Aircraft,
+    AutopilotSpec,
     Dynamics,
     LinearModel,
+    Plan,
     Trim,
+    Wind,
     __version__,
     linear_model,
     ratc_gains,
@@ -28,21 +32,30 @@ from wingslevel.errors import (
     SynthesisError,
     WingslevelError,
 )
+from wingslevel.sim import FlightResult, Simulator, run_batch
 
 __all__ = [
     "Aircraft",
+    "AutopilotSpec",
     "Dynamics",
+    "FlightResult",
     "LinearModel",
     "LogFormatError",
     "ParameterError",
+    "Plan",
     "SimulationDiverged",
+    "Simulator",
     "StateError",
     "SynthesisError",
     "Trim",
+    "Wind",
     "WingslevelError",
     "__version__",
+    "autopilots",
     "linear_model",
+    "plans",
     "ratc_gains",
     "roll_gains",
+    "run_batch",
     "trim",
 ]

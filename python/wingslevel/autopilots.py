@@ -1,0 +1,117 @@
+"""Autopilot specifications: AOTC, RATC and the blend between them.
+
+An :class:`AutopilotSpec` names the lateral scheme and its design targets; the gains are
+synthesised for the aircraft and trim airspeed when a :class:`~wingslevel.Simulator` is
+built (``spec.gains(aircraft)`` shows them). Explicit gains may be given instead.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from wingslevel import _core
+from wingslevel._core import AutopilotSpec
+
+__all__ = ["AutopilotSpec", "aotc", "blended", "ratc"]
+
+
+def blended(
+    kappa: float,
+    *,
+    roll_wn: float | None = None,
+    roll_zeta: float | None = None,
+    heading_wn: float | None = None,
+    heading_zeta: float | None = None,
+    course_zeta: float | None = None,
+    w_chi: float | None = None,
+    phi_max_deg: float | None = None,
+    aotc_rudder: str = "yaw_damper",
+    slew_rate_deg_s: float | None = None,
+    slew_tau_s: float = 0.0,
+    roll_ki: float = 0.0,
+    gains: Mapping[str, float] | None = None,
+    name: str | None = None,
+) -> AutopilotSpec:
+    """A lateral autopilot giving a share ``kappa`` of the course correction to the rudder.
+
+    ``kappa = 0`` is AOTC (bank to steer), ``kappa = 1`` is RATC (wings level, rudder
+    heading loop of eq:gen81 with the gains of eq:gen61c).
+
+    Parameters
+    ----------
+    kappa : float
+        Rudder share in [0, 1].
+    roll_wn, roll_zeta : float, optional
+        Roll-loop design (default 15 rad/s, 0.707).
+    heading_wn, heading_zeta : float, optional
+        RATC heading-loop design (default 6 rad/s, 0.9).
+    course_zeta, w_chi : float, optional
+        AOTC course loop damping (default 1.0) and roll/course bandwidth separation
+        (default 10).
+    phi_max_deg : float, optional
+        Bank-command limit, degrees (default 45).
+    aotc_rudder : {"yaw_damper", "sideslip_hold"}
+        Rudder law of the AOTC share.
+    slew_rate_deg_s : float, optional
+        Course-command rate limit, deg/s; ``None`` turns slewing off.
+    slew_tau_s : float
+        Optional first-order attenuation of course steps, s (0 = off).
+    roll_ki : float
+        Optional roll integral gain (0 = the paper's PD).
+    gains : mapping, optional
+        Explicit gains (names as in ``spec.gains(aircraft)``); loops not named are zero.
+    name : str, optional
+        Display name.
+
+    Returns
+    -------
+    AutopilotSpec
+    """
+    import math
+
+    return _core.autopilot_spec(
+        float(kappa),
+        roll_wn=roll_wn,
+        roll_zeta=roll_zeta,
+        course_zeta=course_zeta,
+        w_chi=w_chi,
+        heading_wn=heading_wn,
+        heading_zeta=heading_zeta,
+        phi_max_rad=None if phi_max_deg is None else math.radians(phi_max_deg),
+        aotc_rudder=aotc_rudder,
+        slew_rate=None if slew_rate_deg_s is None else math.radians(slew_rate_deg_s),
+        slew_tau=slew_tau_s,
+        roll_ki=roll_ki,
+        gains=None if gains is None else {str(k): float(v) for k, v in gains.items()},
+        name=name,
+    )
+
+
+def aotc(**kwargs: object) -> AutopilotSpec:
+    """Aileron-only trajectory correction: ``blended(0.0, **kwargs)``.
+
+    Parameters
+    ----------
+    **kwargs
+        Options of :func:`blended`.
+
+    Returns
+    -------
+    AutopilotSpec
+    """
+    return blended(0.0, **kwargs)  # type: ignore[arg-type]
+
+
+def ratc(**kwargs: object) -> AutopilotSpec:
+    """Rudder augmented trajectory correction: ``blended(1.0, **kwargs)``.
+
+    Parameters
+    ----------
+    **kwargs
+        Options of :func:`blended`.
+
+    Returns
+    -------
+    AutopilotSpec
+    """
+    return blended(1.0, **kwargs)  # type: ignore[arg-type]

@@ -1,0 +1,352 @@
+"""Closed-loop simulation from Python: :class:`Simulator` and :class:`FlightResult`.
+
+The whole loop (path manager, follower, slewing, autopilot, wind, RK4, errors) runs in
+Rust; Python sets a run up and reads whole arrays back.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from wingslevel import _core
+from wingslevel._core import Aircraft, AutopilotSpec, Plan, Wind
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = ["KIND_NAMES", "FlightResult", "Simulator", "run_batch"]
+
+#: Segment kind codes in :attr:`FlightResult.kind`.
+KIND_NAMES: dict[int, str] = {0: "line", 1: "fillet", 2: "orbit"}
+
+Convention = Literal["paper", "right"]
+
+
+@dataclass
+class FlightResult:
+    """Time histories of one closed-loop flight (SI units, angles in rad).
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        Time, s.
+    state : ndarray, shape (n, 13)
+        ``(p_n, p_e, p_d, u, v, w, e0, e1, e2, e3, p, q, r)``.
+    inputs : ndarray, shape (n, 4)
+        ``(delta_e, delta_a, delta_r, delta_t)``.
+    euler : ndarray, shape (n, 3)
+        ``(phi, theta, psi)``.
+    va, alpha, beta, chi : ndarray, shape (n,)
+        Airspeed, angle of attack, sideslip, course over ground.
+    commands : ndarray, shape (n, 6)
+        ``(chi_c, phi_c, psi_c, theta_c, h_c, va_c)``.
+    segment, kind : ndarray, shape (n,)
+        Active segment index and kind code (:data:`KIND_NAMES`).
+    lateral_error : ndarray, shape (n,)
+        Lateral error from the active segment, positive right of the track, m.
+    wind_ned : ndarray, shape (n, 3)
+        Wind applied, m/s.
+    end : str
+        ``"plan_finished"`` or ``"duration"``.
+    autopilot, plan, aircraft : str
+        Names of what flew.
+    """
+
+    t: npt.NDArray[np.float64]
+    state: npt.NDArray[np.float64]
+    inputs: npt.NDArray[np.float64]
+    euler: npt.NDArray[np.float64]
+    va: npt.NDArray[np.float64]
+    alpha: npt.NDArray[np.float64]
+    beta: npt.NDArray[np.float64]
+    chi: npt.NDArray[np.float64]
+    commands: npt.NDArray[np.float64]
+    segment: npt.NDArray[np.uint32]
+    kind: npt.NDArray[np.uint8]
+    lateral_error: npt.NDArray[np.float64]
+    wind_ned: npt.NDArray[np.float64]
+    end: str
+    autopilot: str = ""
+    plan: str = ""
+    aircraft: str = ""
+    command_names: list[str] = field(default_factory=list)
+
+    @classmethod
+    def _from_core(
+        cls, d: dict[str, Any], autopilot: str, plan: str, aircraft: str
+    ) -> FlightResult:
+        keys = (
+            "t state inputs euler va alpha beta chi commands segment kind lateral_error "
+            "wind_ned end command_names"
+        ).split()
+        return cls(**{k: d[k] for k in keys}, autopilot=autopilot, plan=plan, aircraft=aircraft)
+
+    @property
+    def phi(self) -> npt.NDArray[np.float64]:
+        """Bank angle, rad."""
+        return self.euler[:, 0]
+
+    @property
+    def altitude(self) -> npt.NDArray[np.float64]:
+        """Altitude above the origin, m."""
+        return -self.state[:, 2]
+
+    def image_error(
+        self, agl_m: float, convention: Convention = "right"
+    ) -> npt.NDArray[np.float64]:
+        """Image-centre error at ``agl_m`` metres above flat ground (eq:FOVerror1).
+
+        Parameters
+        ----------
+        agl_m : float
+            Height above ground, m (the paper re-evaluates 150 m data at 450 m).
+        convention : {"right", "paper"}
+            ``"right"``: positive right of track, ``e_right - h tan(phi)``. ``"paper"``:
+            the paper's ``Error_lateral + h tan(phi)`` with lateral error positive left,
+            i.e. the negative.
+
+        Returns
+        -------
+        ndarray
+        """
+        if not (np.isfinite(agl_m) and agl_m >= 0.0):
+            raise ValueError(f"`agl_m` must be a finite height >= 0 m, got {agl_m}")
+        right = self.lateral_error - agl_m * np.tan(self.phi)
+        return right if convention == "right" else -right
+
+    def to_pandas(self) -> pd.DataFrame:
+        """The time histories as a DataFrame indexed by time (angles in rad).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        import pandas as pd
+
+        names = ["p_n", "p_e", "p_d", "u", "v", "w", "e0", "e1", "e2", "e3", "p", "q", "r"]
+        cols: dict[str, Any] = {n: self.state[:, i] for i, n in enumerate(names)}
+        for i, n in enumerate(["phi", "theta", "psi"]):
+            cols[n] = self.euler[:, i]
+        cols.update(va=self.va, alpha=self.alpha, beta=self.beta, chi=self.chi)
+        for i, n in enumerate(["delta_e", "delta_a", "delta_r", "delta_t"]):
+            cols[n] = self.inputs[:, i]
+        for i, n in enumerate(self.command_names):
+            cols[n] = self.commands[:, i]
+        cols["segment"] = self.segment
+        cols["kind"] = pd.Categorical.from_codes(self.kind.astype(int), ["line", "fillet", "orbit"])
+        cols["lateral_error"] = self.lateral_error
+        for i, n in enumerate(["wind_n", "wind_e", "wind_d"]):
+            cols[n] = self.wind_ned[:, i]
+        return pd.DataFrame(cols, index=pd.Index(self.t, name="t"))
+
+    def stats(
+        self,
+        agl: Iterable[float] = (150.0, 450.0),
+        convention: Convention = "paper",
+        start_s: float = 0.0,
+    ) -> pd.DataFrame:
+        """Statistics in the layout of the paper's flight tables.
+
+        One row per segment kind flown plus ``"whole"``; for each AGL the image-error mean,
+        standard deviation (population, 1 sigma) and RMS; lateral error, roll and sideslip
+        mean and standard deviation. Lengths in m, angles in degrees.
+
+        Parameters
+        ----------
+        agl : iterable of float
+            Heights above ground for the image error, m.
+        convention : {"paper", "right"}
+            Sign convention of lateral and image errors (see :meth:`image_error`); only the
+            means differ.
+        start_s : float
+            Ignore samples before this time (the capture of the path).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        import pandas as pd
+
+        if convention not in ("paper", "right"):
+            raise ValueError(f"`convention` must be 'paper' or 'right', got {convention!r}")
+        agls = [float(a) for a in agl]
+        keep = self.t >= start_s
+        if not keep.any():
+            raise ValueError(
+                f"`start_s` = {start_s} leaves no samples (flight ends at {self.t[-1]})"
+            )
+        sign = -1.0 if convention == "paper" else 1.0
+        lat = sign * self.lateral_error
+        img = {a: self.image_error(a, convention) for a in agls}
+        roll = np.degrees(self.phi)
+        beta = np.degrees(self.beta)
+        rows = []
+        groups: list[tuple[str, npt.NDArray[np.bool_]]] = [
+            (KIND_NAMES[int(k)], keep & (self.kind == k)) for k in np.unique(self.kind[keep])
+        ]
+        groups.append(("whole", keep))
+        for name, m in groups:
+            row: dict[str, Any] = {"segment": name, "controller": self.autopilot, "n": int(m.sum())}
+            for a in agls:
+                tag = f"img{a:g}"
+                x = img[a][m]
+                row[f"{tag}_mean_m"] = x.mean()
+                row[f"{tag}_std_m"] = x.std()
+                row[f"{tag}_rms_m"] = float(np.sqrt(np.mean(x**2)))
+            row["lat_mean_m"] = lat[m].mean()
+            row["lat_std_m"] = lat[m].std()
+            row["roll_mean_deg"] = roll[m].mean()
+            row["roll_std_deg"] = roll[m].std()
+            row["roll_rms_deg"] = float(np.sqrt(np.mean(roll[m] ** 2)))
+            row["beta_mean_deg"] = beta[m].mean()
+            row["beta_std_deg"] = beta[m].std()
+            rows.append(row)
+        return pd.DataFrame(rows)
+
+
+class Simulator:
+    """A closed-loop flight of one aircraft.
+
+    Parameters
+    ----------
+    aircraft : Aircraft
+        Parameter set.
+    autopilot : AutopilotSpec
+        From :mod:`wingslevel.autopilots`; gains are synthesised at the plan's airspeed.
+    plan : Plan
+        From :mod:`wingslevel.plans`.
+    wind : Wind, optional
+        Steady wind and gusts (calm if omitted).
+    dt : float
+        Integration step, s.
+    chi_inf, k_path, k_orbit : float, optional
+        Path-follower gains (defaults 60 deg, 0.02 1/m, 2.0).
+    seed : int, optional
+        Gust seed (defaults to the wind's).
+
+    Examples
+    --------
+    >>> import wingslevel as wl
+    >>> sim = wl.Simulator(wl.Aircraft.preset("aerosonde"), wl.autopilots.ratc(),
+    ...                    wl.plans.rectangle())
+    >>> result = sim.run(600.0)
+    >>> result.end
+    'plan_finished'
+    """
+
+    def __init__(
+        self,
+        aircraft: Aircraft,
+        autopilot: AutopilotSpec,
+        plan: Plan,
+        wind: Wind | None = None,
+        dt: float = 0.01,
+        *,
+        chi_inf: float | None = None,
+        k_path: float | None = None,
+        k_orbit: float | None = None,
+        seed: int | None = None,
+    ) -> None:
+        for name, obj, typ in (
+            ("aircraft", aircraft, Aircraft),
+            ("autopilot", autopilot, AutopilotSpec),
+            ("plan", plan, Plan),
+        ):
+            if not isinstance(obj, typ):
+                raise TypeError(
+                    f"`{name}` must be a wingslevel {typ.__name__}, got {type(obj).__name__}"
+                )
+        if wind is not None and not isinstance(wind, Wind):
+            raise TypeError(f"`wind` must be a wingslevel Wind, got {type(wind).__name__}")
+        self._core = _core.Simulator(
+            aircraft, autopilot, plan, wind, dt, chi_inf, k_path, k_orbit, seed
+        )
+
+    @property
+    def time(self) -> float:
+        """Simulation time, s."""
+        return self._core.time
+
+    @property
+    def state(self) -> npt.NDArray[np.float64]:
+        """Current 13-value state."""
+        return self._core.state
+
+    def gains(self) -> dict[str, float]:
+        """Gains in use.
+
+        Returns
+        -------
+        dict
+        """
+        return dict(self._core.gains())
+
+    def reset(self, seed: int | None = None, state: Sequence[float] | None = None) -> None:
+        """Restart at the plan start (or at ``state``), gusts reseeded.
+
+        Parameters
+        ----------
+        seed : int, optional
+            Gust seed.
+        state : sequence of float, optional
+            13-value start state.
+        """
+        self._core.reset(seed, None if state is None else [float(v) for v in state])
+
+    def run(
+        self, duration: float = 3600.0, until_plan_end: bool = True, record_every: int = 1
+    ) -> FlightResult:
+        """Fly for ``duration`` s, or until the plan ends.
+
+        Parameters
+        ----------
+        duration : float
+            Longest flight time, s.
+        until_plan_end : bool
+            Stop when the plan has been flown to its end.
+        record_every : int
+            Record every n-th step.
+
+        Returns
+        -------
+        FlightResult
+        """
+        d = self._core.run(duration, until_plan_end, record_every)
+        c = self._core
+        return FlightResult._from_core(d, c.autopilot_name, c.plan_label, c.aircraft_name)
+
+
+def run_batch(
+    simulators: Sequence[Simulator],
+    duration: float = 3600.0,
+    until_plan_end: bool = True,
+    record_every: int = 1,
+) -> list[FlightResult]:
+    """Fly several simulators in parallel (Rust threads, interpreter released).
+
+    Results are bit-identical to running each simulator on its own.
+
+    Parameters
+    ----------
+    simulators : sequence of Simulator
+        Distinct simulator objects.
+    duration, until_plan_end, record_every
+        As in :meth:`Simulator.run`.
+
+    Returns
+    -------
+    list of FlightResult
+    """
+    cores = [s._core for s in simulators]
+    if len({id(c) for c in cores}) != len(cores):
+        raise ValueError("`simulators` must not contain the same simulator twice")
+    out = _core.run_batch(cores, duration, until_plan_end, record_every)
+    return [
+        FlightResult._from_core(d, c.autopilot_name, c.plan_label, c.aircraft_name)
+        for d, c in zip(out, cores, strict=True)
+    ]

@@ -1,0 +1,729 @@
+//! Closed-loop pieces for Python: plans, wind, autopilot specifications and the simulator.
+
+use crate::aircraft::PyAircraft;
+use crate::errors::{BindError, BindResult};
+use nalgebra::{Vector2, Vector3};
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+use wingslevel::autopilot::{AotcRudder, Autopilot, AutopilotConfig, Gains, SlewConfig};
+use wingslevel::design::{DesignSpec, LoopSpec};
+use wingslevel::guidance::plans::{self, Circle, Direction, FigureEight, Rectangle, WaypointMode};
+use wingslevel::guidance::{Follower, PathManager, Plan};
+use wingslevel::sim::{COMMAND_NAMES, History, RunEnd, Simulator};
+use wingslevel::wind::{DrydenParams, GustIntensity, WindModel};
+use wingslevel::{Dynamics, Error};
+
+fn direction(clockwise: bool) -> Direction {
+    if clockwise {
+        Direction::Clockwise
+    } else {
+        Direction::CounterClockwise
+    }
+}
+
+/// A flight plan.
+#[pyclass(name = "Plan", module = "wingslevel._core", frozen, from_py_object)]
+#[derive(Clone)]
+pub struct PyPlan {
+    pub inner: Plan,
+    pub label: String,
+}
+
+#[pymethods]
+impl PyPlan {
+    /// What kind of plan this is.
+    #[getter]
+    fn label(&self) -> &str {
+        &self.label
+    }
+    /// Altitude command, m.
+    #[getter]
+    fn altitude_m(&self) -> f64 {
+        self.inner.altitude_m
+    }
+    /// Airspeed command, m/s.
+    #[getter]
+    fn airspeed_mps(&self) -> f64 {
+        self.inner.airspeed_mps
+    }
+    /// Segments as a list of dicts (kind, and line origin/direction or orbit centre/radius/lambda).
+    fn segments<'py>(&self, py: Python<'py>) -> BindResult<Vec<Bound<'py, PyDict>>> {
+        let m = PathManager::new(&self.inner)?;
+        let mut out = Vec::new();
+        for s in m.segments() {
+            let d = PyDict::new(py);
+            let kind = match s.kind {
+                wingslevel::guidance::SegmentKind::Line => "line",
+                wingslevel::guidance::SegmentKind::Fillet => "fillet",
+                wingslevel::guidance::SegmentKind::Orbit => "orbit",
+            };
+            let _ = d.set_item("kind", kind);
+            match s.path {
+                wingslevel::guidance::Path::Line { origin, dir } => {
+                    let _ = d.set_item("origin", (origin.x, origin.y));
+                    let _ = d.set_item("direction", (dir.x, dir.y));
+                }
+                wingslevel::guidance::Path::Orbit {
+                    center,
+                    radius,
+                    lambda,
+                } => {
+                    let _ = d.set_item("center", (center.x, center.y));
+                    let _ = d.set_item("radius", radius);
+                    let _ = d.set_item("lambda", lambda);
+                }
+            }
+            out.push(d);
+        }
+        Ok(out)
+    }
+    /// Start pose `(north, east, course)`.
+    fn start(&self) -> BindResult<(f64, f64, f64)> {
+        let p = self.inner.start()?;
+        Ok((p.position.x, p.position.y, p.course))
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Plan({}, altitude_m={}, airspeed_mps={})",
+            self.label, self.inner.altitude_m, self.inner.airspeed_mps
+        )
+    }
+}
+
+/// The paper's square figure-eight with corner fillets.
+#[pyfunction]
+#[pyo3(signature = (side_m = 500.0, fillet_radius_m = 120.0, center = (0.0, 0.0), altitude_m = 150.0, airspeed_mps = 25.0, repeat = false))]
+pub fn plan_figure_eight(
+    side_m: f64,
+    fillet_radius_m: f64,
+    center: (f64, f64),
+    altitude_m: f64,
+    airspeed_mps: f64,
+    repeat: bool,
+) -> BindResult<PyPlan> {
+    let p = FigureEight {
+        center: Vector2::new(center.0, center.1),
+        side_m,
+        fillet_radius_m,
+        altitude_m,
+        airspeed_mps,
+        repeat,
+    }
+    .plan()?;
+    Ok(PyPlan {
+        inner: p,
+        label: "figure_eight".into(),
+    })
+}
+
+/// A circular orbit.
+#[pyfunction]
+#[pyo3(signature = (radius_m = 300.0, center = (0.0, 0.0), clockwise = true, turns = Some(1.0), altitude_m = 150.0, airspeed_mps = 25.0))]
+pub fn plan_circle(
+    radius_m: f64,
+    center: (f64, f64),
+    clockwise: bool,
+    turns: Option<f64>,
+    altitude_m: f64,
+    airspeed_mps: f64,
+) -> BindResult<PyPlan> {
+    let p = Circle {
+        center: Vector2::new(center.0, center.1),
+        radius_m,
+        direction: direction(clockwise),
+        turns,
+        altitude_m,
+        airspeed_mps,
+    }
+    .plan()?;
+    Ok(PyPlan {
+        inner: p,
+        label: "circle".into(),
+    })
+}
+
+/// A rectangle with corner fillets.
+#[pyfunction]
+#[pyo3(signature = (length_m = 800.0, width_m = 400.0, heading_rad = 0.0, clockwise = true, fillet_radius_m = 120.0, center = (0.0, 0.0), altitude_m = 150.0, airspeed_mps = 25.0, repeat = false))]
+#[allow(clippy::too_many_arguments)]
+pub fn plan_rectangle(
+    length_m: f64,
+    width_m: f64,
+    heading_rad: f64,
+    clockwise: bool,
+    fillet_radius_m: f64,
+    center: (f64, f64),
+    altitude_m: f64,
+    airspeed_mps: f64,
+    repeat: bool,
+) -> BindResult<PyPlan> {
+    let p = Rectangle {
+        center: Vector2::new(center.0, center.1),
+        length_m,
+        width_m,
+        heading_rad,
+        direction: direction(clockwise),
+        fillet_radius_m,
+        altitude_m,
+        airspeed_mps,
+        repeat,
+    }
+    .plan()?;
+    Ok(PyPlan {
+        inner: p,
+        label: "rectangle".into(),
+    })
+}
+
+/// Waypoints `(north, east)` flown as lines (bisector switching) or with fillets.
+#[pyfunction]
+#[pyo3(signature = (points, fillet_radius_m = None, altitude_m = 150.0, airspeed_mps = 25.0, repeat = false))]
+pub fn plan_waypoints(
+    points: Vec<(f64, f64)>,
+    fillet_radius_m: Option<f64>,
+    altitude_m: f64,
+    airspeed_mps: f64,
+    repeat: bool,
+) -> BindResult<PyPlan> {
+    let pts: Vec<Vector2<f64>> = points.iter().map(|p| Vector2::new(p.0, p.1)).collect();
+    let mode = match fillet_radius_m {
+        Some(r) => WaypointMode::Fillets { radius_m: r },
+        None => WaypointMode::Lines,
+    };
+    let p = plans::waypoints(&pts, mode, altitude_m, airspeed_mps)?.repeating(repeat);
+    p.validate()?;
+    Ok(PyPlan {
+        inner: p,
+        label: "waypoints".into(),
+    })
+}
+
+/// Dubins path through `(north, east, course)` configurations with turn radius `radius_m`.
+#[pyfunction]
+#[pyo3(signature = (poses, radius_m = 120.0, altitude_m = 150.0, airspeed_mps = 25.0))]
+pub fn plan_dubins(
+    poses: Vec<(f64, f64, f64)>,
+    radius_m: f64,
+    altitude_m: f64,
+    airspeed_mps: f64,
+) -> BindResult<PyPlan> {
+    Ok(PyPlan {
+        inner: plans::dubins(&poses, radius_m, altitude_m, airspeed_mps)?,
+        label: "dubins".into(),
+    })
+}
+
+/// Wind: steady NED vector plus optional Dryden gusts.
+#[pyclass(name = "Wind", module = "wingslevel._core", frozen, from_py_object)]
+#[derive(Clone)]
+pub struct PyWind {
+    pub inner: WindModel,
+    pub seed: u64,
+    pub gusts: String,
+}
+
+#[pymethods]
+impl PyWind {
+    /// `steady_ned` (m/s, the direction the air moves to: 3 m/s from the west is
+    /// `(0, 3, 0)`), `gusts` one of "none", "light", "moderate" (Beard & McLain's Dryden
+    /// table; the altitude band from `agl_m`), `seed` for the gust noise.
+    #[new]
+    #[pyo3(signature = (steady_ned = (0.0, 0.0, 0.0), gusts = "none", seed = 0, agl_m = 150.0))]
+    fn new(steady_ned: (f64, f64, f64), gusts: &str, seed: u64, agl_m: f64) -> PyResult<Self> {
+        let steady = Vector3::new(steady_ned.0, steady_ned.1, steady_ned.2);
+        wingslevel::dynamics::check_wind(&steady).map_err(BindError)?;
+        let intensity = match gusts {
+            "none" => GustIntensity::None,
+            "light" => GustIntensity::Light,
+            "moderate" => GustIntensity::Moderate,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "`gusts` must be 'none', 'light' or 'moderate', got {other:?}"
+                )));
+            }
+        };
+        let inner = WindModel::from_table(steady, intensity, agl_m, seed).map_err(BindError)?;
+        Ok(PyWind {
+            inner,
+            seed,
+            gusts: gusts.to_string(),
+        })
+    }
+
+    /// Custom Dryden scales and intensities.
+    #[staticmethod]
+    #[pyo3(signature = (steady_ned, lengths_m, sigmas_mps, seed = 0))]
+    fn dryden(
+        steady_ned: (f64, f64, f64),
+        lengths_m: (f64, f64, f64),
+        sigmas_mps: (f64, f64, f64),
+        seed: u64,
+    ) -> BindResult<Self> {
+        let p = DrydenParams::new(
+            lengths_m.0,
+            lengths_m.1,
+            lengths_m.2,
+            sigmas_mps.0,
+            sigmas_mps.1,
+            sigmas_mps.2,
+        )?;
+        let steady = Vector3::new(steady_ned.0, steady_ned.1, steady_ned.2);
+        Ok(PyWind {
+            inner: WindModel::with_gusts(steady, p, seed)?,
+            seed,
+            gusts: "custom".into(),
+        })
+    }
+
+    /// Steady part, NED m/s.
+    #[getter]
+    fn steady_ned(&self) -> (f64, f64, f64) {
+        let s = self.inner.steady_ned;
+        (s.x, s.y, s.z)
+    }
+    /// Gust setting.
+    #[getter]
+    fn gusts(&self) -> &str {
+        &self.gusts
+    }
+    /// Gust seed.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.seed
+    }
+    fn __repr__(&self) -> String {
+        let s = self.inner.steady_ned;
+        format!(
+            "Wind(steady_ned=({}, {}, {}), gusts={:?}, seed={})",
+            s.x, s.y, s.z, self.gusts, self.seed
+        )
+    }
+}
+
+/// An autopilot specification: the lateral scheme, design targets (or explicit gains) and
+/// options. Gains are synthesised for the aircraft when a simulator is built.
+#[pyclass(
+    name = "AutopilotSpec",
+    module = "wingslevel._core",
+    frozen,
+    from_py_object
+)]
+#[derive(Clone)]
+pub struct PyAutopilotSpec {
+    pub cfg: AutopilotConfig,
+    pub spec: DesignSpec,
+    pub gains: Option<Gains>,
+    pub roll_ki: f64,
+    pub name: String,
+}
+
+fn gains_from_dict(d: &Bound<'_, PyDict>, base: Gains) -> PyResult<Gains> {
+    let mut v = serde_like(&base);
+    for (k, val) in d.iter() {
+        let key: String = k.extract()?;
+        let x: f64 = val.extract()?;
+        match v.iter_mut().find(|(n, _)| *n == key) {
+            Some(slot) => slot.1 = x,
+            None => {
+                return Err(PyValueError::new_err(format!(
+                    "unknown gain {key:?}; known gains: {}",
+                    base.named()
+                        .iter()
+                        .map(|(n, _)| *n)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )));
+            }
+        }
+    }
+    let get = |n: &str| v.iter().find(|(k, _)| *k == n).map(|x| x.1).unwrap_or(0.0);
+    let g = Gains {
+        roll_kp: get("roll_kp"),
+        roll_kd: get("roll_kd"),
+        roll_ki: get("roll_ki"),
+        course_kp: get("course_kp"),
+        course_ki: get("course_ki"),
+        heading_kp: get("heading_kp"),
+        heading_kd: get("heading_kd"),
+        sideslip_kp: get("sideslip_kp"),
+        sideslip_ki: get("sideslip_ki"),
+        yaw_damper_kr: get("yaw_damper_kr"),
+        yaw_damper_pole: get("yaw_damper_pole"),
+        pitch_kp: get("pitch_kp"),
+        pitch_kd: get("pitch_kd"),
+        altitude_kp: get("altitude_kp"),
+        altitude_ki: get("altitude_ki"),
+        airspeed_kp: get("airspeed_kp"),
+        airspeed_ki: get("airspeed_ki"),
+    };
+    g.validate().map_err(BindError)?;
+    Ok(g)
+}
+
+fn serde_like(g: &Gains) -> Vec<(&'static str, f64)> {
+    g.named().to_vec()
+}
+
+/// Build an autopilot specification (see `wingslevel.autopilots` for the documented API).
+#[pyfunction]
+#[pyo3(signature = (kappa, *, roll_wn = None, roll_zeta = None, course_zeta = None, w_chi = None, heading_wn = None, heading_zeta = None, phi_max_rad = None, aotc_rudder = "yaw_damper", slew_rate = None, slew_tau = 0.0, roll_ki = 0.0, gains = None, name = None))]
+#[allow(clippy::too_many_arguments)]
+pub fn autopilot_spec(
+    kappa: f64,
+    roll_wn: Option<f64>,
+    roll_zeta: Option<f64>,
+    course_zeta: Option<f64>,
+    w_chi: Option<f64>,
+    heading_wn: Option<f64>,
+    heading_zeta: Option<f64>,
+    phi_max_rad: Option<f64>,
+    aotc_rudder: &str,
+    slew_rate: Option<f64>,
+    slew_tau: f64,
+    roll_ki: f64,
+    gains: Option<Bound<'_, PyDict>>,
+    name: Option<String>,
+) -> PyResult<PyAutopilotSpec> {
+    let mut cfg = AutopilotConfig::blended(kappa).map_err(BindError)?;
+    cfg.aotc_rudder = match aotc_rudder {
+        "yaw_damper" => AotcRudder::YawDamper,
+        "sideslip_hold" => AotcRudder::SideslipHold,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "`aotc_rudder` must be 'yaw_damper' or 'sideslip_hold', got {other:?}"
+            )));
+        }
+    };
+    if let Some(p) = phi_max_rad {
+        cfg.phi_max = p;
+    }
+    if let Some(r) = slew_rate {
+        cfg.slew = Some(SlewConfig::new(r, slew_tau).map_err(BindError)?);
+    }
+    cfg.validate().map_err(BindError)?;
+    let mut spec = DesignSpec::default();
+    let ls = |wn: Option<f64>, z: Option<f64>, base: LoopSpec| -> PyResult<LoopSpec> {
+        LoopSpec::new(wn.unwrap_or(base.omega_n), z.unwrap_or(base.zeta))
+            .map_err(|e| BindError(e).into())
+    };
+    spec.roll = ls(roll_wn, roll_zeta, spec.roll)?;
+    spec.heading = ls(heading_wn, heading_zeta, spec.heading)?;
+    if let Some(z) = course_zeta {
+        LoopSpec::new(1.0, z).map_err(BindError)?;
+        spec.course_zeta = z;
+    }
+    if let Some(w) = w_chi {
+        if !(w.is_finite() && w >= 1.0) {
+            return Err(PyValueError::new_err(format!(
+                "`w_chi` must be a bandwidth separation >= 1, got {w}"
+            )));
+        }
+        spec.w_chi = w;
+    }
+    if !roll_ki.is_finite() {
+        return Err(PyValueError::new_err("`roll_ki` must be finite"));
+    }
+    // Explicit gains are merged over a zero set: every loop the user leaves out is zero,
+    // except that a dict may be partial on top of the synthesised set (see autopilots.py).
+    let gains = match gains {
+        Some(d) => {
+            let zero = Gains {
+                roll_kp: 0.0,
+                roll_kd: 0.0,
+                roll_ki: 0.0,
+                course_kp: 0.0,
+                course_ki: 0.0,
+                heading_kp: 0.0,
+                heading_kd: 0.0,
+                sideslip_kp: 0.0,
+                sideslip_ki: 0.0,
+                yaw_damper_kr: 0.0,
+                yaw_damper_pole: 0.0,
+                pitch_kp: 0.0,
+                pitch_kd: 0.0,
+                altitude_kp: 0.0,
+                altitude_ki: 0.0,
+                airspeed_kp: 0.0,
+                airspeed_ki: 0.0,
+            };
+            Some(gains_from_dict(&d, zero)?)
+        }
+        None => None,
+    };
+    let default_name = if kappa == 0.0 {
+        "AOTC".to_string()
+    } else if kappa == 1.0 {
+        "RATC".to_string()
+    } else {
+        format!("blended(kappa={kappa})")
+    };
+    Ok(PyAutopilotSpec {
+        cfg,
+        spec,
+        gains,
+        roll_ki,
+        name: name.unwrap_or(default_name),
+    })
+}
+
+impl PyAutopilotSpec {
+    fn build(&self, dynm: &Dynamics, va: f64) -> wingslevel::Result<Autopilot> {
+        let t = wingslevel::trim(dynm, va, 0.0, f64::INFINITY)?;
+        let gains = match self.gains {
+            Some(g) => g,
+            None => {
+                let lin = wingslevel::LinearModel::new(dynm, &t);
+                let gs = wingslevel::design::synthesize(&lin, &self.spec, dynm.params().air.g)?;
+                let mut g = Gains::from_design(&gs, lin.a_psi2);
+                g.roll_ki = self.roll_ki;
+                g
+            }
+        };
+        Autopilot::new(gains, self.cfg, dynm.params(), &t)
+    }
+}
+
+#[pymethods]
+impl PyAutopilotSpec {
+    /// Display name (AOTC, RATC, blended(kappa=...)).
+    #[getter]
+    fn name(&self) -> &str {
+        &self.name
+    }
+    /// Share of the course correction on the rudder.
+    #[getter]
+    fn kappa(&self) -> f64 {
+        self.cfg.kappa
+    }
+    /// Whether course slewing is on.
+    #[getter]
+    fn slewing(&self) -> bool {
+        self.cfg.slew.is_some()
+    }
+    /// The gains this specification gives on `aircraft` at airspeed `va`, as a dict.
+    #[pyo3(signature = (aircraft, va = 25.0))]
+    fn gains<'py>(
+        &self,
+        py: Python<'py>,
+        aircraft: &PyAircraft,
+        va: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let d = Dynamics::new(aircraft.inner.clone(), 0.01).map_err(BindError)?;
+        let ap = self.build(&d, va).map_err(BindError)?;
+        let out = PyDict::new(py);
+        for (k, v) in ap.gains().named() {
+            out.set_item(k, v)?;
+        }
+        Ok(out)
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "AutopilotSpec({}, kappa={}, slewing={})",
+            self.name,
+            self.cfg.kappa,
+            self.cfg.slew.is_some()
+        )
+    }
+}
+
+/// Closed-loop simulator of one aircraft flying a plan.
+#[pyclass(name = "Simulator", module = "wingslevel._core")]
+pub struct PySimulator {
+    pub inner: Simulator,
+    pub autopilot_name: String,
+    pub plan_label: String,
+    pub aircraft_name: String,
+}
+
+fn history_to_dict<'py>(py: Python<'py>, h: History, end: RunEnd) -> PyResult<Bound<'py, PyDict>> {
+    let n = h.len();
+    let d = PyDict::new(py);
+    d.set_item("t", PyArray1::from_vec(py, h.t))?;
+    d.set_item("state", PyArray1::from_vec(py, h.state).reshape([n, 13])?)?;
+    d.set_item("inputs", PyArray1::from_vec(py, h.inputs).reshape([n, 4])?)?;
+    d.set_item("euler", PyArray1::from_vec(py, h.euler).reshape([n, 3])?)?;
+    d.set_item("va", PyArray1::from_vec(py, h.va))?;
+    d.set_item("alpha", PyArray1::from_vec(py, h.alpha))?;
+    d.set_item("beta", PyArray1::from_vec(py, h.beta))?;
+    d.set_item("chi", PyArray1::from_vec(py, h.chi))?;
+    d.set_item(
+        "commands",
+        PyArray1::from_vec(py, h.commands).reshape([n, 6])?,
+    )?;
+    d.set_item("command_names", COMMAND_NAMES.to_vec())?;
+    d.set_item("segment", PyArray1::from_vec(py, h.segment))?;
+    d.set_item("kind", PyArray1::from_vec(py, h.kind))?;
+    d.set_item("lateral_error", PyArray1::from_vec(py, h.lateral_error))?;
+    d.set_item(
+        "wind_ned",
+        PyArray1::from_vec(py, h.wind_ned).reshape([n, 3])?,
+    )?;
+    d.set_item(
+        "end",
+        match end {
+            RunEnd::Duration => "duration",
+            RunEnd::PlanFinished => "plan_finished",
+        },
+    )?;
+    Ok(d)
+}
+
+#[pymethods]
+impl PySimulator {
+    /// Build a simulator: the autopilot's gains are synthesised for `aircraft` at the plan's
+    /// airspeed; the aircraft starts trimmed on the plan's first segment.
+    #[new]
+    #[pyo3(signature = (aircraft, autopilot, plan, wind = None, dt = 0.01, chi_inf = None, k_path = None, k_orbit = None, seed = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        aircraft: &PyAircraft,
+        autopilot: &PyAutopilotSpec,
+        plan: &PyPlan,
+        wind: Option<&PyWind>,
+        dt: f64,
+        chi_inf: Option<f64>,
+        k_path: Option<f64>,
+        k_orbit: Option<f64>,
+        seed: Option<u64>,
+    ) -> BindResult<Self> {
+        let dynm = Dynamics::new(aircraft.inner.clone(), dt)?;
+        let ap = autopilot.build(&dynm, plan.inner.airspeed_mps)?;
+        let mut f = Follower::default();
+        if let Some(v) = chi_inf {
+            f.chi_inf = v;
+        }
+        if let Some(v) = k_path {
+            f.k_path = v;
+        }
+        if let Some(v) = k_orbit {
+            f.k_orbit = v;
+        }
+        f.validate()?;
+        let (w, wseed) = match wind {
+            Some(w) => (w.inner.clone(), w.seed),
+            None => (WindModel::calm(), 0),
+        };
+        let manager = PathManager::new(&plan.inner)?;
+        let sim = Simulator::new(dynm, ap, manager, f, w, seed.unwrap_or(wseed))?;
+        Ok(PySimulator {
+            inner: sim,
+            autopilot_name: autopilot.name.clone(),
+            plan_label: plan.label.clone(),
+            aircraft_name: aircraft.inner.name.clone(),
+        })
+    }
+
+    /// Restart at the plan start (or at `state`), gusts reseeded with `seed`.
+    #[pyo3(signature = (seed = None, state = None))]
+    fn reset(&mut self, seed: Option<u64>, state: Option<Vec<f64>>) -> PyResult<()> {
+        let x = match state {
+            Some(v) => {
+                if v.len() != 13 {
+                    return Err(PyValueError::new_err(format!(
+                        "`state` must have 13 values, got {}",
+                        v.len()
+                    )));
+                }
+                Some(wingslevel::State::from_column_slice(&v))
+            }
+            None => None,
+        };
+        let s = seed.unwrap_or(0);
+        self.inner.reset(s, x).map_err(BindError)?;
+        Ok(())
+    }
+
+    /// Fly for `duration` s (or until the plan ends when `until_plan_end`), recording every
+    /// `record_every`-th step; returns a dict of numpy arrays (wrapped by `FlightResult`).
+    #[pyo3(signature = (duration, until_plan_end = true, record_every = 1))]
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        duration: f64,
+        until_plan_end: bool,
+        record_every: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let sim = &mut self.inner;
+        let (h, end) = py
+            .detach(|| sim.run(duration, until_plan_end, record_every))
+            .map_err(BindError)?;
+        history_to_dict(py, h, end)
+    }
+
+    /// Time, s.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+    /// Current state.
+    #[getter]
+    fn state<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.state().as_slice())
+    }
+    /// Integration step, s.
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.inner.dynamics().dt()
+    }
+    /// Whether the plan has been flown to its end.
+    #[getter]
+    fn finished(&self) -> bool {
+        self.inner.manager().finished()
+    }
+    /// Name of the autopilot.
+    #[getter]
+    fn autopilot_name(&self) -> &str {
+        &self.autopilot_name
+    }
+    /// Label of the plan.
+    #[getter]
+    fn plan_label(&self) -> &str {
+        &self.plan_label
+    }
+    /// Name of the aircraft.
+    #[getter]
+    fn aircraft_name(&self) -> &str {
+        &self.aircraft_name
+    }
+    /// Gains in use.
+    fn gains<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        for (k, v) in self.inner.autopilot().gains().named() {
+            out.set_item(k, v)?;
+        }
+        Ok(out)
+    }
+}
+
+/// Run many simulators in parallel (rayon, interpreter released); results in input order,
+/// bit-identical to running them one by one.
+#[pyfunction]
+#[pyo3(signature = (simulators, duration, until_plan_end = true, record_every = 1))]
+pub fn run_batch<'py>(
+    py: Python<'py>,
+    simulators: Vec<Bound<'py, PySimulator>>,
+    duration: f64,
+    until_plan_end: bool,
+    record_every: usize,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let mut guards: Vec<PyRefMut<'py, PySimulator>> = simulators
+        .iter()
+        .map(|s| s.try_borrow_mut())
+        .collect::<Result<_, _>>()?;
+    let mut sims: Vec<&mut Simulator> = guards.iter_mut().map(|g| &mut g.inner).collect();
+    let results: Vec<wingslevel::Result<(History, RunEnd)>> = py.detach(|| {
+        sims.par_iter_mut()
+            .map(|s| s.run(duration, until_plan_end, record_every))
+            .collect()
+    });
+    results
+        .into_iter()
+        .map(|r| {
+            let (h, e) = r.map_err(|e: Error| PyErr::from(BindError(e)))?;
+            history_to_dict(py, h, e)
+        })
+        .collect()
+}
