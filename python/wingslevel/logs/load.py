@@ -1,0 +1,1018 @@
+"""Load MAVLink telemetry logs (``.tlog``) and ArduPilot DataFlash logs (``.bin``).
+
+Every DataFrame of a :class:`FlightLog` is indexed by ``t_s``: the autopilot's boot clock in
+seconds (``time_boot_ms`` / ``time_usec`` / ``TimeUS``), never the ground station's
+``_timestamp`` (which can be rewritten; see the Porter log in the data README). Telemetry
+messages that carry no boot time (VFR_HUD, HEARTBEAT, NAV_CONTROLLER_OUTPUT, ...) get one
+by interpolating, on their position in the stream, between the neighbouring messages of the
+same autopilot that do.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import math
+import os
+import sys
+import tempfile
+import warnings
+from collections import Counter
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import pandas as pd
+
+from . import _integrity
+from ._errors import LogFormatError, MissingMessageError, ParameterError
+from ._geo import to_local_ne
+from .mission import mission_frame
+from .servo import ServoChannel, servo_map, surface_channels, throws_rad
+
+_MAX_BAD_FRACTION = 0.01
+_UINT32_US = 2**32 / 1e6
+
+# tlog messages kept, and those whose own field is the boot clock (seconds factor).
+_TLOG_TYPES = [
+    "ATTITUDE",
+    "GLOBAL_POSITION_INT",
+    "VFR_HUD",
+    "SERVO_OUTPUT_RAW",
+    "NAV_CONTROLLER_OUTPUT",
+    "TERRAIN_REPORT",
+    "RANGEFINDER",
+    "PARAM_VALUE",
+    "MISSION_ITEM",
+    "MISSION_ITEM_INT",
+    "MISSION_COUNT",
+    "MISSION_CURRENT",
+    "HEARTBEAT",
+    "HOME_POSITION",
+    "POSITION_TARGET_GLOBAL_INT",
+    "STATUSTEXT",
+    "SYSTEM_TIME",
+    "RC_CHANNELS",
+    "SCALED_PRESSURE",
+    "AUTOPILOT_VERSION",
+]
+_TLOG_CLOCK = {
+    "ATTITUDE": ("time_boot_ms", 1e-3),
+    "GLOBAL_POSITION_INT": ("time_boot_ms", 1e-3),
+    "POSITION_TARGET_GLOBAL_INT": ("time_boot_ms", 1e-3),
+    "SYSTEM_TIME": ("time_boot_ms", 1e-3),
+    "RC_CHANNELS": ("time_boot_ms", 1e-3),
+    "SCALED_PRESSURE": ("time_boot_ms", 1e-3),
+    "SERVO_OUTPUT_RAW": ("time_usec", 1e-6),
+}
+_DF_TYPES = [
+    "ATT",
+    "IMU",
+    "POS",
+    "GPS",
+    "ARSP",
+    "CTUN",
+    "NTUN",
+    "RCOU",
+    "TERR",
+    "RFND",
+    "MODE",
+    "PARM",
+    "CMD",
+    "ORGN",
+    "MSG",
+    "VER",
+]
+_GCS_TYPES = {6, 18, 26, 27}  # MAV_TYPE_GCS, ONBOARD_CONTROLLER, SERVO, ADSB
+_MAV_AUTOPILOT_INVALID = 8
+
+_NEEDS: dict[str, tuple[str, ...]] = {
+    "attitude": ("ATTITUDE", "ATT"),
+    "position": ("GLOBAL_POSITION_INT", "POS", "GPS"),
+    "airspeed": ("VFR_HUD", "ARSP", "CTUN"),
+    "groundspeed": ("VFR_HUD", "GPS"),
+    "agl": ("TERRAIN_REPORT", "RANGEFINDER", "TERR", "RFND"),
+    "servos": ("SERVO_OUTPUT_RAW", "RCOU"),
+    "surfaces": ("SERVO_OUTPUT_RAW", "RCOU"),
+    "nav": ("NAV_CONTROLLER_OUTPUT", "NTUN"),
+    "mission_current": ("MISSION_CURRENT",),
+    "targets": ("POSITION_TARGET_GLOBAL_INT",),
+}
+
+
+@dataclass
+class FlightLog:
+    """A loaded flight log: DataFrames on the autopilot boot clock (index ``t_s``).
+
+    Frames that the log cannot provide raise :class:`MissingMessageError` naming the message
+    types that would have provided them; :meth:`has` tells without raising.
+
+    Attributes
+    ----------
+    path : Path
+        The file.
+    format : {"tlog", "dataflash"}
+        Log format.
+    params : dict
+        Parameters by name (last value logged).
+    modes : DataFrame
+        Flight-mode intervals: ``start``, ``end`` (s), ``mode`` (name), ``mode_num``.
+    mission : DataFrame
+        Mission items (``seq``, ``command``, ``name``, ``frame``, ``lat``, ``lon``, ``alt``,
+        ``param1..4``, ``n``, ``e``); empty when the log holds none (``mission_source``
+        says where it came from).
+    home : tuple of float or None
+        Home ``(lat_deg, lon_deg, alt_m_amsl)`` used for the local frame.
+    home_source : str
+        Where the home came from.
+    servo_channels : dict
+        Channel -> :class:`ServoChannel` used for the surfaces.
+    counts : dict
+        Message counts by type (all types, not just those loaded).
+    notes : list of str
+        Assumptions and repairs made while loading (also issued as warnings).
+    firmware : str or None
+        Firmware string when logged.
+    """
+
+    path: Path
+    format: Literal["tlog", "dataflash"]
+    params: dict[str, float]
+    modes: pd.DataFrame
+    mission: pd.DataFrame
+    home: tuple[float, float, float] | None
+    home_source: str
+    servo_channels: dict[int, ServoChannel]
+    counts: dict[str, int]
+    notes: list[str] = field(default_factory=list)
+    firmware: str | None = None
+    mission_source: str = "none"
+    frames: dict[str, pd.DataFrame] = field(default_factory=dict, repr=False)
+
+    def has(self, name: str) -> bool:
+        """Whether the log provides the frame ``name`` (``"agl"``, ``"surfaces"``, ...)."""
+        f = self.frames.get(name)
+        return f is not None and len(f) > 0
+
+    def frame(self, name: str) -> pd.DataFrame:
+        """The frame ``name``; raise :class:`MissingMessageError` when the log lacks it.
+
+        Parameters
+        ----------
+        name : str
+            One of ``attitude``, ``position``, ``airspeed``, ``groundspeed``, ``agl``,
+            ``servos``, ``surfaces``, ``nav``, ``mission_current``, ``targets``,
+            ``statustext``.
+
+        Returns
+        -------
+        DataFrame
+            Indexed by ``t_s``.
+        """
+        if self.has(name):
+            return self.frames[name]
+        need = _NEEDS.get(name, ())
+        kinds = " or ".join(need) if need else "the needed messages"
+        raise MissingMessageError(
+            f"{self.path.name}: no {name} data: the log has no {kinds} messages", need
+        )
+
+    attitude = property(
+        lambda self: self.frame("attitude"), doc="Attitude and rates (rad)."
+    )
+    position = property(
+        lambda self: self.frame("position"), doc="lat/lon/alt and local n/e/d."
+    )
+    airspeed = property(lambda self: self.frame("airspeed"), doc="Airspeed (m/s).")
+    groundspeed = property(
+        lambda self: self.frame("groundspeed"), doc="Groundspeed (m/s)."
+    )
+    agl = property(lambda self: self.frame("agl"), doc="Height above ground (m).")
+    servos = property(
+        lambda self: self.frame("servos"), doc="Raw PWM per channel (us)."
+    )
+    surfaces = property(
+        lambda self: self.frame("surfaces"), doc="Surface deflections (rad)."
+    )
+    nav = property(lambda self: self.frame("nav"), doc="Navigation controller output.")
+
+    @property
+    def t_start(self) -> float:
+        """First boot-clock time in the log (s)."""
+        return float(min(f.index.min() for f in self.frames.values() if len(f)))
+
+    @property
+    def t_end(self) -> float:
+        """Last boot-clock time in the log (s)."""
+        return float(max(f.index.max() for f in self.frames.values() if len(f)))
+
+    def rate_hz(self, name: str) -> float:
+        """Median sample rate of a frame in Hz."""
+        idx = np.asarray(self.frame(name).index, dtype=float)
+        dt = np.diff(idx)
+        dt = dt[dt > 0]
+        return float(1.0 / np.median(dt)) if dt.size else float("nan")
+
+    def mode_at(self, t: np.ndarray | pd.Index) -> np.ndarray:
+        """Mode name at each time (``""`` outside any interval)."""
+        t = np.asarray(t, dtype=float)
+        out = np.full(t.shape, "", dtype=object)
+        for row in self.modes.itertuples():
+            out[(t >= row.start) & (t <= row.end)] = row.mode
+        return out
+
+
+# --------------------------------------------------------------------------- reading
+
+
+@contextlib.contextmanager
+def _quiet() -> Iterator[io.StringIO]:
+    """Silence pymavlink's prints (Python and C level) and collect the Python ones."""
+    buf = io.StringIO()
+    saved: list[int] = []
+    tmp = None
+    try:
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            tmp = tempfile.TemporaryFile()
+            for fd in (1, 2):
+                saved.append(os.dup(fd))
+                os.dup2(tmp.fileno(), fd)
+        except (OSError, ValueError):  # pragma: no cover - no real fds (some IDEs)
+            saved = []
+        with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
+            yield buf
+    finally:
+        for fd, old in zip((1, 2), saved, strict=False):
+            os.dup2(old, fd)
+            os.close(old)
+        if tmp is not None:
+            tmp.close()
+
+
+def _mavutil() -> Any:
+    try:
+        from pymavlink import mavutil
+    except ImportError as exc:  # pragma: no cover - pymavlink is a dependency
+        raise ImportError(
+            "wingslevel.logs needs pymavlink: pip install pymavlink"
+        ) from exc
+    return mavutil
+
+
+def _damage(path: Path, what: str, on_damage: str, notes: list[str]) -> None:
+    msg = f"{path.name}: {what}"
+    if on_damage == "raise":
+        raise LogFormatError(msg + " (pass on_damage='warn' to load what is readable)")
+    notes.append(msg)
+
+
+def _read_tlog(
+    path: Path, notes: list[str], on_damage: str
+) -> tuple[dict[str, list[dict]], Counter]:
+    data = path.read_bytes()
+    integ = _integrity.check_tlog(data)
+    if integ.records == 0:
+        raise LogFormatError(
+            f"{path.name}: no MAVLink packets found ({len(data)} bytes)"
+        )
+    if integ.bad_fraction > _MAX_BAD_FRACTION:
+        _damage(
+            path,
+            f"corrupt: {integ.bad_bytes} of {integ.size} bytes ({100 * integ.bad_fraction:.1f} %) "
+            f"are not MAVLink packets, first at byte {integ.first_bad_offset}",
+            on_damage,
+            notes,
+        )
+    if integ.truncated_bytes:
+        _damage(
+            path,
+            f"truncated: the file ends inside a packet (last {integ.truncated_bytes} bytes)",
+            on_damage,
+            notes,
+        )
+    mavutil = _mavutil()
+    counts: Counter = Counter()
+    raw: list[tuple[int, str, int, int, dict]] = []
+    wanted = set(_TLOG_TYPES)
+    n_bad = 0
+    try:
+        with _quiet():
+            conn = mavutil.mavmmaplog(str(path))
+            i = 0
+            while True:
+                m = conn.recv_match(blocking=False)
+                if m is None:
+                    break
+                mtype = m.get_type()
+                counts[mtype] += 1
+                i += 1
+                if mtype == "BAD_DATA":
+                    n_bad += 1
+                    continue
+                if mtype in wanted:
+                    raw.append(
+                        (i, mtype, m.get_srcSystem(), m.get_srcComponent(), m.to_dict())
+                    )
+            conn.close()
+    except LogFormatError:
+        raise
+    except Exception as exc:
+        raise LogFormatError(
+            f"{path.name}: cannot parse as a MAVLink telemetry log: {exc}"
+        ) from exc
+    total = sum(counts.values())
+    if total and n_bad / total > _MAX_BAD_FRACTION:
+        _damage(
+            path,
+            f"corrupt: {n_bad} of {total} packets fail their checksum",
+            on_damage,
+            notes,
+        )
+    if not raw:
+        raise LogFormatError(f"{path.name}: no usable MAVLink messages")
+
+    # the autopilot: the most frequent HEARTBEAT sender that is not a GCS
+    hb = Counter(
+        (s, c)
+        for _, t, s, c, d in raw
+        if t == "HEARTBEAT"
+        and d.get("autopilot") != _MAV_AUTOPILOT_INVALID
+        and d.get("type") not in _GCS_TYPES
+    )
+    if hb:
+        sysid, compid = hb.most_common(1)[0][0]
+    else:
+        sysid = Counter(s for _, t, s, _, _ in raw if t == "ATTITUDE").most_common(1)
+        sysid = sysid[0][0] if sysid else raw[0][2]
+        compid = None
+    raw = [
+        r
+        for r in raw
+        if r[2] == sysid and (r[1] != "HEARTBEAT" or compid is None or r[3] == compid)
+    ]
+
+    # boot clock: reference points from messages that carry it
+    ref_i, ref_t = [], []
+    for i, mtype, _, _, d in raw:
+        if mtype in _TLOG_CLOCK and mtype != "SERVO_OUTPUT_RAW":
+            key, scale = _TLOG_CLOCK[mtype]
+            tv = d.get(key, 0) * scale
+            if tv > 0:
+                ref_i.append(i)
+                ref_t.append(tv)
+    if not ref_t:
+        raise MissingMessageError(
+            f"{path.name}: no message carries the autopilot boot clock (ATTITUDE, "
+            "GLOBAL_POSITION_INT, ...); cannot build a time base",
+            ("ATTITUDE", "GLOBAL_POSITION_INT"),
+        )
+    ri = np.asarray(ref_i, dtype=float)
+    rt = np.asarray(ref_t, dtype=float)
+    drops = np.flatnonzero(np.diff(rt) < -5.0)
+    if drops.size:
+        notes.append(
+            f"{path.name}: the boot clock goes back {drops.size} time(s) (autopilot reboot?); "
+            "times after it are kept as logged"
+        )
+    out: dict[str, list[dict]] = {}
+    for i, mtype, _, _, d in raw:
+        t_est = float(np.interp(i, ri, rt))
+        if mtype in _TLOG_CLOCK:
+            key, scale = _TLOG_CLOCK[mtype]
+            tv = d.get(key, 0) * scale
+            if mtype == "SERVO_OUTPUT_RAW" and tv < t_est - _UINT32_US / 2:
+                tv += round((t_est - tv) / _UINT32_US) * _UINT32_US  # uint32 us wrapped
+            t = tv if tv > 0 else t_est
+        else:
+            t = t_est
+        d["_t"] = t
+        out.setdefault(mtype, []).append(d)
+    return out, counts
+
+
+def _read_dataflash(
+    path: Path, notes: list[str], on_damage: str, info: list[str]
+) -> tuple[dict[str, list[dict]], Counter]:
+    data = path.read_bytes()
+    integ = _integrity.check_dataflash(data)
+    if integ.records == 0:
+        raise LogFormatError(
+            f"{path.name}: no DataFlash messages found ({len(data)} bytes)"
+        )
+    if integ.bad_fraction > _MAX_BAD_FRACTION:
+        _damage(
+            path,
+            f"corrupt: {integ.bad_bytes} of {integ.size} bytes ({100 * integ.bad_fraction:.1f} %) "
+            f"are not DataFlash messages, first at byte {integ.first_bad_offset}",
+            on_damage,
+            notes,
+        )
+    if integ.truncated_bytes:
+        # normal when logging stops mid-write; not an error for DataFlash
+        info.append(
+            f"{path.name}: ends with an incomplete message ({integ.truncated_bytes} bytes), ignored"
+        )
+    mavutil = _mavutil()
+    counts: Counter = Counter()
+    out: dict[str, list[dict]] = {}
+    try:
+        with _quiet():
+            reader = mavutil.mavlink_connection(str(path), dialect="ardupilotmega")
+            if hasattr(reader, "counts") and hasattr(reader, "id_to_name"):
+                for mid, name in reader.id_to_name.items():
+                    if 0 <= mid < len(reader.counts) and reader.counts[mid]:
+                        counts[name] += reader.counts[mid]
+            try:
+                while True:
+                    m = reader.recv_match(type=_DF_TYPES, blocking=False)
+                    if m is None:
+                        break
+                    mtype = m.get_type()
+                    d = m.to_dict()
+                    d["_t"] = d.get("TimeUS", 0) * 1e-6
+                    out.setdefault(mtype, []).append(d)
+            finally:
+                reader.close()
+                fh = getattr(reader, "filehandle", None)
+                if fh is not None:
+                    fh.close()
+    except Exception as exc:
+        raise LogFormatError(
+            f"{path.name}: cannot parse as a DataFlash log: {exc}"
+        ) from exc
+    if not counts:
+        counts.update({k: len(v) for k, v in out.items()})
+    return out, counts
+
+
+# --------------------------------------------------------------------------- frames
+
+
+def _df(
+    rows: list[dict], cols: Mapping[str, str], scale: Mapping[str, float] | None = None
+) -> pd.DataFrame:
+    if not rows:
+        return pd.DataFrame()
+    t = np.fromiter((r["_t"] for r in rows), dtype=float, count=len(rows))
+    data = {}
+    for new, old in cols.items():
+        v = np.asarray([r.get(old, np.nan) for r in rows], dtype=float)
+        if scale and new in scale:
+            v = v * scale[new]
+        data[new] = v
+    frame = pd.DataFrame(data, index=pd.Index(t, name="t_s"))
+    frame = frame[~frame.index.duplicated(keep="last")]
+    return frame.sort_index()
+
+
+def _instance0(rows: list[dict], key: str = "I") -> list[dict]:
+    if rows and key in rows[0]:
+        return [r for r in rows if r.get(key, 0) == 0]
+    return rows
+
+
+def _euler_rates(att: pd.DataFrame) -> pd.DataFrame:
+    """Add phi_dot, theta_dot, psi_dot (eq:gen4) from body rates p, q, r."""
+    phi, th = att["roll"].to_numpy(), att["pitch"].to_numpy()
+    p, q, r = (att[c].to_numpy() for c in ("rollspeed", "pitchspeed", "yawspeed"))
+    cth = np.cos(th)
+    cth = np.where(np.abs(cth) < 1e-6, 1e-6, cth)
+    att["phi_dot"] = p + (q * np.sin(phi) + r * np.cos(phi)) * np.sin(th) / cth
+    att["theta_dot"] = q * np.cos(phi) - r * np.sin(phi)
+    att["psi_dot"] = (q * np.sin(phi) + r * np.cos(phi)) / cth
+    return att
+
+
+def _body_rates_from_angles(att: pd.DataFrame) -> pd.DataFrame:
+    t = att.index.to_numpy(dtype=float)
+    phi = att["roll"].to_numpy()
+    th = att["pitch"].to_numpy()
+    psi = np.unwrap(att["yaw"].to_numpy())
+    if t.size < 3:
+        for c in ("rollspeed", "pitchspeed", "yawspeed"):
+            att[c] = np.nan
+        return att
+    dphi, dth, dpsi = (np.gradient(x, t) for x in (phi, th, psi))
+    att["rollspeed"] = dphi - dpsi * np.sin(th)
+    att["pitchspeed"] = dth * np.cos(phi) + dpsi * np.sin(phi) * np.cos(th)
+    att["yawspeed"] = -dth * np.sin(phi) + dpsi * np.cos(phi) * np.cos(th)
+    return att
+
+
+def _mode_intervals(
+    times: np.ndarray, nums: np.ndarray, names: list[str], t_end: float
+) -> pd.DataFrame:
+    rows = []
+    for k in range(len(times)):
+        if rows and rows[-1]["mode_num"] == nums[k]:
+            continue
+        if rows:
+            rows[-1]["end"] = float(times[k])
+        rows.append(
+            {
+                "start": float(times[k]),
+                "end": t_end,
+                "mode": names[k],
+                "mode_num": int(nums[k]),
+            }
+        )
+    return pd.DataFrame(rows, columns=["start", "end", "mode", "mode_num"])
+
+
+def _plane_mode_name(mavutil: Any, num: int, mav_type: int | None = None) -> str:
+    mapping = mavutil.mode_mapping_apm
+    if mav_type is not None:
+        mapping = mavutil.mode_mapping_bynumber(mav_type) or mapping
+    return str(mapping.get(int(num), f"MODE{int(num)}"))
+
+
+def load(
+    path: str | os.PathLike[str],
+    *,
+    servo_functions: Mapping[int, int | str] | None = None,
+    throws_deg: Mapping[str, float] | float | None = None,
+    home: tuple[float, float, float] | None = None,
+    on_damage: Literal["raise", "warn"] = "raise",
+) -> FlightLog:
+    """Load a ``.tlog`` or DataFlash ``.bin`` log.
+
+    Parameters
+    ----------
+    path : path-like
+        The log. The format is detected from the content, not the extension.
+    servo_functions : mapping of int to int or str, optional
+        Output channel -> servo function (number or name, e.g. ``{4: "rudder"}``) to use
+        instead of, or where the log lacks, ``SERVOn_FUNCTION`` / ``RCMAP_*``.
+    throws_deg : float or mapping, optional
+        Deflection in degrees at full PWM deflection, for all angle surfaces or per surface
+        (``{"rudder": 30}``); default 45.
+    home : (lat_deg, lon_deg, alt_m) tuple, optional
+        Home for the local NED frame; default mission item 0, else HOME_POSITION / ORGN,
+        else the first position fix.
+    on_damage : {"raise", "warn"}
+        What to do with a corrupt or truncated file: raise :class:`LogFormatError`
+        (default) or load what is readable with a ``UserWarning``.
+
+    Returns
+    -------
+    FlightLog
+        The loaded log.
+
+    Raises
+    ------
+    LogFormatError
+        If the file cannot be read, is truncated or corrupt (naming the file and the fault).
+    ServoMappingError
+        For an unknown servo function, naming the channel.
+    """
+    p = Path(path)
+    if on_damage not in ("raise", "warn"):
+        raise ParameterError(f"on_damage must be 'raise' or 'warn', got {on_damage!r}")
+    try:
+        head = p.read_bytes()[:16] if p.is_file() else None
+    except OSError as exc:
+        raise LogFormatError(f"{p}: cannot read: {exc}") from exc
+    if head is None:
+        raise LogFormatError(f"{p}: no such file")
+    if not head:
+        raise LogFormatError(f"{p.name}: empty file")
+    notes: list[str] = []  # issued as warnings
+    info: list[str] = []  # recorded only
+    if _integrity.is_dataflash(head):
+        fmt: Literal["tlog", "dataflash"] = "dataflash"
+        raw, counts = _read_dataflash(p, notes, on_damage, info)
+        log = _build_dataflash(p, raw, counts, notes, servo_functions, throws_deg, home)
+    else:
+        fmt = "tlog"
+        raw, counts = _read_tlog(p, notes, on_damage)
+        log = _build_tlog(p, raw, counts, notes, servo_functions, throws_deg, home)
+    log.format = fmt
+    for n in log.notes:
+        warnings.warn(n, UserWarning, stacklevel=2)
+    log.notes = log.notes + info
+    return log
+
+
+def _finish(
+    p: Path,
+    frames: dict[str, pd.DataFrame],
+    params: dict[str, float],
+    mission_rows: list[dict],
+    home_candidates: list[tuple[str, tuple[float, float, float]]],
+    home: tuple[float, float, float] | None,
+    counts: Counter,
+    notes: list[str],
+    servo_functions: Mapping[int, int | str] | None,
+    throws_deg: Mapping[str, float] | float | None,
+    modes: pd.DataFrame,
+    firmware: str | None,
+    mission_source: str,
+) -> FlightLog:
+    mission = mission_frame(mission_rows)
+    home_source = "user"
+    if home is None:
+        cands = list(home_candidates)
+        if len(mission) and mission.iloc[0]["seq"] == 0:
+            r0 = mission.iloc[0]
+            if abs(r0["lat"]) > 1e-6 or abs(r0["lon"]) > 1e-6:
+                cands.insert(
+                    0,
+                    (
+                        "mission item 0",
+                        (float(r0["lat"]), float(r0["lon"]), float(r0["alt"])),
+                    ),
+                )
+        pos = frames.get("position")
+        if pos is not None and len(pos):
+            ok = pos[(pos["lat"].abs() > 1e-6) | (pos["lon"].abs() > 1e-6)]
+            if len(ok):
+                r = ok.iloc[0]
+                cands.append(
+                    (
+                        "first position fix",
+                        (float(r["lat"]), float(r["lon"]), float(r["alt"])),
+                    )
+                )
+        if cands:
+            home_source, home = cands[0]
+        else:
+            home_source = "none"
+    else:
+        home = (float(home[0]), float(home[1]), float(home[2]))
+    pos = frames.get("position")
+    if home is not None and pos is not None and len(pos):
+        n, e = to_local_ne(pos["lat"], pos["lon"], home[0], home[1])
+        pos["n"], pos["e"], pos["d"] = n, e, -(pos["alt"].to_numpy() - home[2])
+    if home is not None and len(mission):
+        n, e = to_local_ne(mission["lat"], mission["lon"], home[0], home[1])
+        has_pos = (mission["lat"].abs() > 1e-9) | (mission["lon"].abs() > 1e-9)
+        mission["n"] = np.where(has_pos, n, np.nan)
+        mission["e"] = np.where(has_pos, e, np.nan)
+
+    channels, assumed = servo_map(params, servo_functions)
+    servos = frames.get("servos")
+    if servos is not None and len(servos):
+        if assumed:
+            notes.append(f"{p.name}: servo mapping assumed: " + "; ".join(assumed))
+        thr = throws_rad(throws_deg)
+        surf = {}
+        for name, ch in surface_channels(channels).items():
+            col = f"servo{ch.channel}"
+            if col not in servos:
+                continue
+            v = ch.to_normalized(servos[col].to_numpy())
+            surf[name] = v if name == "throttle" else v * thr[name]
+        frames["surfaces"] = pd.DataFrame(surf, index=servos.index)
+    log = FlightLog(
+        path=p,
+        format="tlog",
+        params=params,
+        modes=modes,
+        mission=mission,
+        home=home,
+        home_source=home_source,
+        servo_channels=channels,
+        counts=dict(counts),
+        notes=notes,
+        firmware=firmware,
+        mission_source=mission_source if len(mission) else "none",
+        frames=frames,
+    )
+    return log
+
+
+def _build_tlog(
+    p: Path,
+    raw: dict[str, list[dict]],
+    counts: Counter,
+    notes: list[str],
+    servo_functions: Mapping[int, int | str] | None,
+    throws_deg: Mapping[str, float] | float | None,
+    home: tuple[float, float, float] | None,
+) -> FlightLog:
+    mavutil = _mavutil()
+    frames: dict[str, pd.DataFrame] = {}
+    att = _df(
+        raw.get("ATTITUDE", []),
+        {c: c for c in ("roll", "pitch", "yaw", "rollspeed", "pitchspeed", "yawspeed")},
+    )
+    if len(att):
+        frames["attitude"] = _euler_rates(att)
+    gpi = raw.get("GLOBAL_POSITION_INT", [])
+    pos = _df(
+        gpi,
+        {
+            "lat": "lat",
+            "lon": "lon",
+            "alt": "alt",
+            "relative_alt": "relative_alt",
+            "vn": "vx",
+            "ve": "vy",
+            "vd": "vz",
+            "hdg": "hdg",
+        },
+        {
+            "lat": 1e-7,
+            "lon": 1e-7,
+            "alt": 1e-3,
+            "relative_alt": 1e-3,
+            "vn": 0.01,
+            "ve": 0.01,
+            "vd": 0.01,
+            "hdg": 0.01,
+        },
+    )
+    if len(pos):
+        frames["position"] = pos
+    hud = _df(
+        raw.get("VFR_HUD", []),
+        {
+            "airspeed": "airspeed",
+            "groundspeed": "groundspeed",
+            "climb": "climb",
+            "throttle_pct": "throttle",
+            "heading_deg": "heading",
+        },
+    )
+    if len(hud):
+        frames["airspeed"] = hud[["airspeed"]].copy()
+        frames["groundspeed"] = hud[["groundspeed"]].copy()
+        frames["hud"] = hud
+    ter = _df(
+        raw.get("TERRAIN_REPORT", []),
+        {"terrain": "current_height", "terrain_height": "terrain_height"},
+    )
+    rng = _df(raw.get("RANGEFINDER", []), {"rangefinder": "distance"})
+    frames.update(_agl(ter, rng))
+    srv_rows = [r for r in raw.get("SERVO_OUTPUT_RAW", []) if r.get("port", 0) == 0]
+    srv = _df(srv_rows, {f"servo{i}": f"servo{i}_raw" for i in range(1, 17)})
+    if len(srv):
+        srv = srv.dropna(axis=1, how="all")
+        frames["servos"] = srv
+    nav = _df(
+        raw.get("NAV_CONTROLLER_OUTPUT", []),
+        {
+            c: c
+            for c in (
+                "nav_roll",
+                "nav_pitch",
+                "nav_bearing",
+                "target_bearing",
+                "wp_dist",
+                "alt_error",
+                "aspd_error",
+                "xtrack_error",
+            )
+        },
+    )
+    if len(nav):
+        frames["nav"] = nav
+    mc = _df(raw.get("MISSION_CURRENT", []), {"seq": "seq"})
+    if len(mc):
+        frames["mission_current"] = mc
+    tg = _df(
+        raw.get("POSITION_TARGET_GLOBAL_INT", []),
+        {"lat": "lat_int", "lon": "lon_int", "alt": "alt"},
+        {"lat": 1e-7, "lon": 1e-7},
+    )
+    if len(tg):
+        frames["targets"] = tg
+    st = raw.get("STATUSTEXT", [])
+    if st:
+        frames["statustext"] = pd.DataFrame(
+            {"severity": [r["severity"] for r in st], "text": [r["text"] for r in st]},
+            index=pd.Index([r["_t"] for r in st], name="t_s"),
+        )
+    params: dict[str, float] = {}
+    for r in raw.get("PARAM_VALUE", []):
+        params[str(r["param_id"])] = float(r["param_value"])
+    # mission: the last download (items after the last MISSION_COUNT win)
+    items: dict[int, dict] = {}
+    for kind in ("MISSION_ITEM", "MISSION_ITEM_INT"):
+        scale = 1e-7 if kind.endswith("_INT") else 1.0
+        for r in raw.get(kind, []):
+            if r.get("mission_type", 0) != 0:
+                continue
+            items[int(r["seq"])] = {
+                "seq": int(r["seq"]),
+                "command": int(r["command"]),
+                "frame": int(r["frame"]),
+                "lat": r["x"] * scale,
+                "lon": r["y"] * scale,
+                "alt": float(r["z"]),
+                **{f"param{k}": float(r[f"param{k}"]) for k in range(1, 5)},
+                "_t": r["_t"],
+            }
+    mcount = raw.get("MISSION_COUNT", [])
+    if mcount and items:
+        nmax = int(mcount[-1]["count"])
+        items = {k: v for k, v in items.items() if k < nmax}
+    mission_rows = [items[k] for k in sorted(items)]
+    hp = raw.get("HOME_POSITION", [])
+    home_cands = []
+    if hp:
+        r = hp[-1]
+        home_cands.append(
+            (
+                "HOME_POSITION",
+                (r["latitude"] * 1e-7, r["longitude"] * 1e-7, r["altitude"] * 1e-3),
+            )
+        )
+    # modes from the autopilot's HEARTBEAT
+    hb = raw.get("HEARTBEAT", [])
+    t_end = max((float(f.index.max()) for f in frames.values() if len(f)), default=0.0)
+    if hb:
+        mav_type = int(hb[0].get("type", 1))
+        times = np.asarray([r["_t"] for r in hb])
+        nums = np.asarray([int(r["custom_mode"]) for r in hb])
+        names = [_plane_mode_name(mavutil, n, mav_type) for n in nums]
+        modes = _mode_intervals(times, nums, names, t_end)
+    else:
+        modes = _mode_intervals(np.array([]), np.array([]), [], t_end)
+    return _finish(
+        p,
+        frames,
+        params,
+        mission_rows,
+        home_cands,
+        home,
+        counts,
+        notes,
+        servo_functions,
+        throws_deg,
+        modes,
+        None,
+        "MISSION_ITEM" if mission_rows else "none",
+    )
+
+
+def _agl(ter: pd.DataFrame, rng: pd.DataFrame) -> dict[str, pd.DataFrame]:
+    if len(ter):
+        agl = ter.copy()
+        agl["agl"] = agl["terrain"]
+        if len(rng):
+            agl["rangefinder"] = np.interp(agl.index, rng.index, rng["rangefinder"])
+        agl["source"] = "terrain"
+        return {"agl": agl}
+    if len(rng):
+        agl = rng.copy()
+        agl["agl"] = agl["rangefinder"]
+        agl["source"] = "rangefinder"
+        return {"agl": agl}
+    return {}
+
+
+def _build_dataflash(
+    p: Path,
+    raw: dict[str, list[dict]],
+    counts: Counter,
+    notes: list[str],
+    servo_functions: Mapping[int, int | str] | None,
+    throws_deg: Mapping[str, float] | float | None,
+    home: tuple[float, float, float] | None,
+) -> FlightLog:
+    mavutil = _mavutil()
+    frames: dict[str, pd.DataFrame] = {}
+    d2r = math.pi / 180.0
+    att = _df(
+        raw.get("ATT", []),
+        {"roll": "Roll", "pitch": "Pitch", "yaw": "Yaw"},
+        {"roll": d2r, "pitch": d2r, "yaw": d2r},
+    )
+    if len(att):
+        att["yaw"] = (att["yaw"] + math.pi) % (2 * math.pi) - math.pi
+        imu = _df(
+            _instance0(raw.get("IMU", [])), {"p": "GyrX", "q": "GyrY", "r": "GyrZ"}
+        )
+        if len(imu) > 1:
+            for new, old in (
+                ("rollspeed", "p"),
+                ("pitchspeed", "q"),
+                ("yawspeed", "r"),
+            ):
+                att[new] = np.interp(att.index, imu.index, imu[old])
+        else:
+            notes.append(
+                f"{p.name}: no IMU messages; body rates derived by differentiating ATT"
+            )
+            att = _body_rates_from_angles(att)
+        frames["attitude"] = _euler_rates(att)
+    pos = _df(
+        raw.get("POS", []),
+        {"lat": "Lat", "lon": "Lng", "alt": "Alt", "relative_alt": "RelHomeAlt"},
+    )
+    gps = _df(
+        _instance0(raw.get("GPS", [])),
+        {
+            "lat": "Lat",
+            "lon": "Lng",
+            "alt": "Alt",
+            "groundspeed": "Spd",
+            "course_deg": "GCrs",
+            "status": "Status",
+        },
+    )
+    if len(gps):
+        gps = gps[gps["status"] >= 3] if (gps["status"] >= 3).any() else gps
+    if len(pos):
+        frames["position"] = pos
+    elif len(gps):
+        frames["position"] = gps[["lat", "lon", "alt"]].copy()
+    if len(gps):
+        frames["groundspeed"] = gps[["groundspeed"]].copy()
+    arsp = _df(_instance0(raw.get("ARSP", [])), {"airspeed": "Airspeed"})
+    if not len(arsp):
+        arsp = _df(raw.get("CTUN", []), {"airspeed": "Aspd"})
+    if len(arsp):
+        frames["airspeed"] = arsp
+    ter = _df(raw.get("TERR", []), {"terrain": "CHeight", "terrain_height": "TerrH"})
+    rng = _df(_instance0(raw.get("RFND", []), "Instance"), {"rangefinder": "Dist"})
+    frames.update(_agl(ter, rng))
+    rcou = raw.get("RCOU", [])
+    if rcou:
+        ncols = max(
+            int(k[1:]) for k in rcou[0] if k.startswith("C") and k[1:].isdigit()
+        )
+        frames["servos"] = _df(
+            rcou, {f"servo{i}": f"C{i}" for i in range(1, ncols + 1)}
+        )
+    nt = _df(
+        raw.get("NTUN", []),
+        {
+            "wp_dist": "Dist",
+            "target_bearing": "TBrg",
+            "nav_bearing": "NavBrg",
+            "xtrack_error": "XT",
+        },
+    )
+    if len(nt):
+        frames["nav"] = nt
+    msgs = raw.get("MSG", [])
+    if msgs:
+        frames["statustext"] = pd.DataFrame(
+            {"severity": 6, "text": [r["Message"] for r in msgs]},
+            index=pd.Index([r["_t"] for r in msgs], name="t_s"),
+        )
+    firmware = None
+    for r in raw.get("VER", []):
+        firmware = str(r.get("FWS") or "") or None
+    if firmware is None:
+        for r in msgs:
+            text = str(r["Message"])
+            if text.startswith(
+                ("ArduPlane", "ArduCopter", "ArduRover", "ArduSub", "Rover", "Blimp")
+            ):
+                firmware = text
+                break
+    params: dict[str, float] = {}
+    for r in raw.get("PARM", []):
+        params[str(r["Name"])] = float(r["Value"])
+    items: dict[int, dict] = {}
+    for r in raw.get("CMD", []):
+        items[int(r["CNum"])] = {
+            "seq": int(r["CNum"]),
+            "command": int(r["CId"]),
+            "frame": int(r.get("Frame", 0)),
+            "lat": float(r["Lat"]),
+            "lon": float(r["Lng"]),
+            "alt": float(r["Alt"]),
+            **{f"param{k}": float(r[f"Prm{k}"]) for k in range(1, 5)},
+            "_t": r["_t"],
+        }
+    mission_rows = [items[k] for k in sorted(items)]
+    home_cands = []
+    org = [r for r in raw.get("ORGN", []) if int(r.get("Type", 0)) == 1]
+    if org:
+        r = org[-1]
+        home_cands.append(
+            ("ORGN (AHRS home)", (float(r["Lat"]), float(r["Lng"]), float(r["Alt"])))
+        )
+    t_end = max((float(f.index.max()) for f in frames.values() if len(f)), default=0.0)
+    md = raw.get("MODE", [])
+    times = np.asarray([r["_t"] for r in md])
+    nums = np.asarray([int(r.get("ModeNum", r.get("Mode", 0))) for r in md])
+    names = [_plane_mode_name(mavutil, n) for n in nums]
+    if firmware is not None and not firmware.startswith("ArduPlane"):
+        notes.append(
+            f"{p.name}: firmware {firmware!r} is not ArduPlane; mode names assume ArduPlane"
+        )
+    modes = _mode_intervals(times, nums, names, t_end)
+    return _finish(
+        p,
+        frames,
+        params,
+        mission_rows,
+        home_cands,
+        home,
+        counts,
+        notes,
+        servo_functions,
+        throws_deg,
+        modes,
+        firmware,
+        "CMD" if mission_rows else "none",
+    )
