@@ -126,7 +126,7 @@ def mission_from_targets(log: FlightLog, *, auto_only: bool = True) -> pd.DataFr
     )
     keep = (tg["lat"].abs() > 1e-6).to_numpy()
     if auto_only:
-        keep &= log.mode_at(tg.index) == "AUTO"
+        keep = keep & (log.mode_at(tg.index) == "AUTO")
     if not keep.any():
         raise MissingMessageError(
             f"{log.path.name}: no POSITION_TARGET_GLOBAL_INT samples in AUTO to rebuild the "
