@@ -140,11 +140,14 @@ class FitResult:
         else:
             lines.append("  NOT IDENTIFIABLE:")
             lines.extend(f"    - {r}" for r in self.reasons)
+        if not self.identifiable and self.raw:
             lines.append(
                 "  (least-squares numbers, not to be used: "
                 + ", ".join(f"{k}={v:+.4g}" for k, v in self.raw.items())
                 + ")"
             )
+        if not self.n:
+            return "\n".join(lines)
         lines.append(
             f"  R^2 {self.r2:.4f}; residual whiteness (Ljung-Box) p = {self.ljung_box_p:.3g}"
             f" ({'white' if self.white else 'not white'})"
@@ -363,7 +366,7 @@ def fit_axis(
     fs_data = 1.0 / dt_med if dt_med > 0 else nan
     fs = float(fs_hz) if fs_hz is not None else fs_data
     # uniform grid at the data rate
-    tg = t[0] + dt_med * np.arange(int(math.floor((t[-1] - t[0]) / dt_med)) + 1)
+    tg = t[0] + dt_med * np.arange(math.floor((t[-1] - t[0]) / dt_med) + 1)
     xg = np.interp(tg, t, x)
     ug = np.interp(tg, t, uu)
     og = None if oth is None else np.interp(tg, t, oth)
@@ -383,11 +386,11 @@ def fit_axis(
     res = y - X @ theta
     ss_tot = float(np.sum((y - y.mean()) ** 2))
     r2 = 1.0 - float(np.sum(res**2)) / ss_tot if ss_tot > 0 else nan
-    hac_lags = max(1, int(math.ceil(4.0 * fs_data / lam_v)))
+    hac_lags = max(1, math.ceil(4.0 * fs_data / lam_v))
     cov = _hac_cov(X, res, hac_lags)
     se = np.sqrt(np.maximum(np.diag(cov), 0.0))
     half = 1.96 * se
-    dec = max(1, int(math.ceil(3.0 * fs_data / lam_v)))
+    dec = max(1, math.ceil(3.0 * fs_data / lam_v))
     rd = res[::dec]
     lb_p = _ljung_box(rd, max(1, min(20, rd.size // 5)))
     a1, a2, d = (float(v) for v in theta)

@@ -237,7 +237,7 @@ def _quiet() -> Iterator[io.StringIO]:
         try:
             sys.stdout.flush()
             sys.stderr.flush()
-            tmp = tempfile.TemporaryFile()
+            tmp = tempfile.TemporaryFile()  # noqa: SIM115 - closed in finally
             for fd in (1, 2):
                 saved.append(os.dup(fd))
                 os.dup2(tmp.fileno(), fd)

@@ -130,7 +130,7 @@ def simulate_lateral(
     phi = np.concatenate([[0.0], np.cumsum(0.5 * (phi_dot[1:] + phi_dot[:-1]) * dt)])
     n = np.concatenate([[0.0], np.cumsum(airspeed * np.cos(psi[:-1]) * dt)])
     e = np.concatenate([[0.0], np.cumsum(airspeed * np.sin(psi[:-1]) * dt)])
-    step = int(round(1.0 / (fs_hz * dt)))
+    step = round(1.0 / (fs_hz * dt))
     sl = slice(0, None, step)
     return pd.DataFrame(
         {
@@ -243,7 +243,7 @@ def write_tlog(
     va = truth["airspeed"].to_numpy()
     vn = va * np.cos(psi_true)
     ve = va * np.sin(psi_true)
-    pos_every = max(1, int(round((1.0 / position_rate_hz) / np.median(np.diff(t)))))
+    pos_every = max(1, round((1.0 / position_rate_hz) / np.median(np.diff(t))))
 
     records: list[tuple[float, bytes]] = []
 
@@ -269,28 +269,28 @@ def write_tlog(
                 tb[i], mav.heartbeat_encode(1, 3, 217, 10, 4, 3)
             )  # fixed wing, ArduPilot, AUTO
             next_hb += 1.0
-        ms = int(round(tb[i] * 1000))
+        ms = round(tb[i] * 1000)
         add(tb[i], mav.attitude_encode(ms, phi[i], pitch[i], yaw[i], p[i], q[i], r[i]))
         raw = [0] * 16
         for ch, v in pwm.items():
             raw[ch - 1] = int(v[i])
         add(
             tb[i],
-            mav.servo_output_raw_encode(int(round(tb[i] * 1e6)) & 0xFFFFFFFF, 0, *raw),
+            mav.servo_output_raw_encode(round(tb[i] * 1e6) & 0xFFFFFFFF, 0, *raw),
         )
         if i % pos_every == 0:
             add(
                 tb[i],
                 mav.global_position_int_encode(
                     ms,
-                    int(round(lat[i] * 1e7)),
-                    int(round(lon[i] * 1e7)),
-                    int(round((home[2] + relative_alt) * 1000)),
-                    int(round(relative_alt * 1000)),
-                    int(round(vn[i] * 100)),
-                    int(round(ve[i] * 100)),
+                    round(lat[i] * 1e7),
+                    round(lon[i] * 1e7),
+                    round((home[2] + relative_alt) * 1000),
+                    round(relative_alt * 1000),
+                    round(vn[i] * 100),
+                    round(ve[i] * 100),
                     0,
-                    int(round((math.degrees(psi_true[i]) % 360) * 100)),
+                    round((math.degrees(psi_true[i]) % 360) * 100),
                 ),
             )
             add(
