@@ -1,0 +1,63 @@
+"""Fixtures for the flight-log tests: the shared data folder and a synthetic log."""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import pytest
+
+DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
+LOGS = DATA / "logs"
+
+CMAC = "canberrauav_cmac_plane_2018-08-05_auto_mission.tlog"
+PORTER = "canberrauav_porter_quadplane_2016-09-07_auto.tlog"
+BIN408 = "pyflightcoach_arduplane408_ph4mini_ground.BIN"
+BIN423 = "pyflightcoach_arduplane423_omnibusf4pro_ground.bin"
+
+
+def log_path(name: str) -> Path:
+    """Path of a shared log, skipping the test when the data folder is absent."""
+    p = LOGS / name
+    if not p.is_file():
+        pytest.skip(f"shared log {name} not found under {LOGS} (clone next to shared/)")
+    return p
+
+
+def _load_quiet(name: str):
+    from wingslevel.logs import load
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        return load(log_path(name))
+
+
+@pytest.fixture(scope="session")
+def cmac():
+    return _load_quiet(CMAC)
+
+
+@pytest.fixture(scope="session")
+def porter():
+    return _load_quiet(PORTER)
+
+
+@pytest.fixture(scope="session")
+def bin408():
+    return _load_quiet(BIN408)
+
+
+@pytest.fixture(scope="session")
+def bin423():
+    return _load_quiet(BIN423)
+
+
+@pytest.fixture(scope="session")
+def synthetic(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, object]:
+    """A 120 s, 50 Hz synthetic tlog with the Aerosonde coefficients, and its truth."""
+    from wingslevel.logs.synthetic import simulate_lateral, write_tlog
+
+    truth = simulate_lateral(120.0, 50.0, seed=0)
+    path = tmp_path_factory.mktemp("syn") / "synthetic.tlog"
+    write_tlog(path, truth)
+    return path, truth

@@ -1,0 +1,273 @@
+"""Loading the four real logs: counts, rates, parameters, PWM mapping, time base, modes."""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+
+import numpy as np
+import pytest
+from conftest import BIN408, BIN423, CMAC, PORTER, log_path
+from wingslevel.logs import LogFormatError, MissingMessageError, ServoMappingError, load
+
+
+def test_cmac_counts_rates_and_mission(cmac) -> None:
+    assert cmac.format == "tlog"
+    assert cmac.counts["ATTITUDE"] == 604
+    assert cmac.counts["SERVO_OUTPUT_RAW"] == 627
+    assert cmac.counts["MISSION_ITEM"] == 262
+    assert cmac.rate_hz("attitude") == pytest.approx(3.3, abs=0.15)
+    assert cmac.rate_hz("position") == pytest.approx(3.6, abs=0.15)
+    # boot clock 1190.5 -> 1375.5 s, all AUTO
+    assert cmac.attitude.index[0] == pytest.approx(1190.5, abs=0.1)
+    assert cmac.attitude.index[-1] == pytest.approx(1375.5, abs=0.1)
+    assert list(cmac.modes["mode"]) == ["AUTO"]
+    m = cmac.mission
+    assert len(m) == 12
+    assert list(m["name"][:2]) == ["NAV_WAYPOINT", "NAV_TAKEOFF"]
+    assert list(m["command"][6:8]) == [177, 189]  # DO_JUMP, DO_LAND_START
+    assert m["name"].iloc[11] == "NAV_LAND"
+    # home from item 0, the racetrack: two ~390 m north-south legs (2->3 and 4->5)
+    assert cmac.home_source == "mission item 0"
+    assert cmac.home[0] == pytest.approx(-35.3629, abs=1e-3)
+    wp = m.set_index("seq")
+    for a, b in ((2, 3), (4, 5)):
+        dn = wp.loc[b, "n"] - wp.loc[a, "n"]
+        de = wp.loc[b, "e"] - wp.loc[a, "e"]
+        assert math.hypot(dn, de) == pytest.approx(390, abs=25)
+        assert abs(dn) > 5 * abs(de)
+    # AGL from TERRAIN_REPORT, about 80 m
+    assert cmac.agl["agl"].median() == pytest.approx(80, abs=15)
+    # local NED: the aircraft stays within ~600 m of home
+    assert cmac.position[["n", "e"]].abs().max().max() < 600
+
+
+def test_cmac_servo_mapping_is_assumed_with_a_warning() -> None:
+    with pytest.warns(UserWarning, match="servo mapping assumed"):
+        log = load(log_path(CMAC))
+    assert log.servo_channels[4].name == "rudder"
+    assert log.servo_channels[4].source == "assumed"
+    assert log.servo_channels[2].pwm_trim == 1494.0  # the one SERVO2_TRIM logged
+    # rudder 1400..1700 us in AUTO -> -11.25..+22.5 degrees with a 45 deg throw
+    r = np.degrees(log.surfaces["rudder"])
+    assert r.min() == pytest.approx(-11.25, abs=1.5)
+    assert r.max() == pytest.approx(22.5, abs=1.5)
+
+
+def test_servo_function_override() -> None:
+    with pytest.warns(UserWarning, match="servo mapping assumed"):
+        log = load(
+            log_path(CMAC),
+            servo_functions={4: "aileron", 1: "rudder"},
+            throws_deg={"rudder": 30},
+        )
+    assert log.servo_channels[1].name == "rudder"
+    assert log.servo_channels[1].source == "user"
+    pwm = log.servos["servo1"].to_numpy()
+    expected = np.radians(30) * np.where(
+        pwm >= 1500, (pwm - 1500) / 400, (pwm - 1500) / 400
+    )
+    np.testing.assert_allclose(log.surfaces["rudder"], expected)
+
+
+def test_unknown_servo_function_names_the_channel() -> None:
+    with pytest.raises(ServoMappingError, match="channel 7") as ei:
+        load(log_path(CMAC), servo_functions={7: "warp_drive"})
+    assert ei.value.channel == 7
+
+
+def test_porter_time_base_params_and_reversal(porter) -> None:
+    att = porter.attitude
+    span = att.index[-1] - att.index[0]
+    assert span == pytest.approx(589, abs=5)  # boot clock, not the 132 s of GCS stamps
+    assert porter.rate_hz("attitude") == pytest.approx(1.9, abs=0.2)
+    assert porter.rate_hz("servos") == pytest.approx(1.0, abs=0.1)
+    assert porter.counts["PARAM_VALUE"] == 887
+    assert len(porter.params) == 791
+    pr = porter.params
+    for name, val in {
+        "KFF_RDDRMIX": 0.3,
+        "RLL2SRV_P": 2.1,
+        "RLL2SRV_I": 0.4,
+        "RLL2SRV_D": 0.146,
+        "NAVL1_PERIOD": 15,
+        "WP_RADIUS": 150,
+        "LIM_ROLL_CD": 4500,
+        "ARSPD_FBW_MIN": 19,
+        "TRIM_ARSPD_CM": 2400,
+        "RC4_MIN": 1035,
+        "RC4_TRIM": 1495,
+        "RC4_MAX": 1955,
+        "RC1_REV": -1,
+        "RCMAP_YAW": 4,
+        "Q_ENABLE": 1,
+    }.items():
+        assert pr[name] == pytest.approx(val, abs=1e-3), name
+    ch = porter.servo_channels
+    assert (ch[1].name, ch[1].reversed, ch[1].source) == ("aileron", True, "RCn")
+    assert (ch[1].pwm_min, ch[1].pwm_trim, ch[1].pwm_max) == (1211, 1518, 1825)
+    assert (ch[4].name, ch[4].reversed) == ("rudder", False)
+    assert (ch[2].pwm_min, ch[2].pwm_trim, ch[2].pwm_max) == (1144, 1489, 1840)
+    # RC1_REV = -1: PWM above trim is NEGATIVE aileron
+    pwm = porter.servos["servo1"].to_numpy()
+    ail = porter.surfaces["aileron"].to_numpy()
+    hi = pwm > 1600
+    assert hi.any() and np.all(ail[hi] < 0)
+    assert ail[np.argmax(pwm)] == pytest.approx(
+        -np.radians(45) * (pwm.max() - 1518) / (1825 - 1518)
+    )
+    # modes on the boot clock (README: FBWA 71-441, MANUAL 441-582, AUTO 582-660)
+    modes = porter.modes.set_index("mode")
+    assert list(porter.modes["mode"]) == ["FBWA", "MANUAL", "AUTO"]
+    assert modes.loc["FBWA", "start"] == pytest.approx(71, abs=2)
+    assert modes.loc["MANUAL", "start"] == pytest.approx(441, abs=2)
+    assert modes.loc["AUTO", "start"] == pytest.approx(582, abs=2)
+    assert modes.loc["AUTO", "end"] == pytest.approx(660, abs=2)
+    assert porter.home_source == "HOME_POSITION"
+    assert porter.agl["rangefinder"].max() <= 113
+
+
+def test_porter_has_no_mission_and_says_so(porter) -> None:
+    from wingslevel.logs import mission_from_targets
+    from wingslevel.logs.flightline import flightline_errors
+
+    assert len(porter.mission) == 0
+    assert porter.mission_source == "none"
+    with pytest.raises(MissingMessageError, match="MISSION_ITEM") as ei:
+        flightline_errors(porter)
+    assert "MISSION_ITEM" in ei.value.message_types
+    wps = mission_from_targets(porter)
+    # the README's WP2..WP5 (MISSION_CURRENT numbers 3..6)
+    readme = [
+        (-35.360042, 149.161203),
+        (-35.365651, 149.162752),
+        (-35.365302, 149.165056),
+        (-35.359811, 149.163635),
+    ]
+    got = list(zip(wps["lat"], wps["lon"], strict=True))
+    for lat, lon in readme:
+        assert min(math.hypot(lat - a, lon - b) for a, b in got) < 2e-5
+    assert wps.set_index("seq")["alt"].loc[3] == pytest.approx(712.7, abs=0.5)
+
+
+@pytest.mark.parametrize("name", [BIN408, BIN423])
+def test_dataflash_parameters_and_rudder_function(name: str, bin408, bin423) -> None:
+    log = bin408 if name == BIN408 else bin423
+    assert log.format == "dataflash"
+    assert log.params["SERVO4_FUNCTION"] == 21
+    assert log.params["KFF_RDDRMIX"] == pytest.approx(0.5)
+    ch = log.servo_channels
+    assert [ch[i].name for i in (1, 2, 3, 4)] == [
+        "aileron",
+        "elevator",
+        "throttle",
+        "rudder",
+    ]
+    assert all(
+        (ch[i].pwm_min, ch[i].pwm_max, ch[i].reversed) == (1100, 1900, False)
+        for i in (1, 2, 3, 4)
+    )
+    assert ch[3].pwm_trim == 1100
+    assert log.rate_hz("attitude") == pytest.approx(25, abs=1)
+    assert log.rate_hz("groundspeed") == pytest.approx(5, abs=0.3)
+    assert (
+        log.groundspeed["groundspeed"].median() < 2.0
+    )  # ground logs (4.2: GPS noise, 6 sats)
+    assert log.params["WP_RADIUS"] == 90 and log.params["NAVL1_PERIOD"] == 17
+    assert len(log.mission) == 0
+
+
+def test_dataflash_408_details(bin408) -> None:
+    assert bin408.firmware == "ArduPlane V4.0.8 (ac9a4b9a)"
+    assert bin408.counts["PARM"] == 1128
+    assert bin408.counts["RCOU"] == 1291
+    assert bin408.rate_hz("servos") == pytest.approx(25, abs=1)
+    assert bin408.rate_hz("airspeed") == pytest.approx(10, abs=0.5)
+    assert list(bin408.modes["mode"]) == ["MANUAL", "CIRCLE", "RTL"]
+    p = bin408.params
+    assert (
+        p["RLL2SRV_P"],
+        p["RLL2SRV_I"],
+        p["LOG_BITMASK"],
+        p["SCHED_LOOP_RATE"],
+    ) == pytest.approx((1.0, 0.3, 42487, 50))
+    # outputs off (PWM 0) -> NaN deflections, not fake zeros
+    assert bin408.surfaces["rudder"].isna().all()
+    assert any("incomplete message" in n for n in bin408.notes)
+
+
+def test_dataflash_423_newer_format(bin423) -> None:
+    assert bin423.firmware == "ArduPlane V4.2.3 (55685c43)"
+    p = bin423.params
+    assert p["RLL_RATE_P"] == pytest.approx(0.08)
+    assert p["RLL_RATE_FF"] == pytest.approx(0.345)
+    assert p["RLL2SRV_TCONST"] == pytest.approx(0.5)
+    assert p["LOG_BITMASK"] == 1029
+    assert "RLL2SRV_P" not in p  # renamed in 4.2
+    assert bin423.counts["GPS"] == 209  # instance field I handled
+    assert list(bin423.modes["mode"]) == ["MANUAL"]
+    assert not bin423.has("servos")
+    with pytest.raises(MissingMessageError, match="RCOU") as ei:
+        _ = bin423.surfaces
+    assert "RCOU" in ei.value.message_types
+    # no IMU -> rates derived from ATT (warned at load)
+    assert any("no IMU" in n for n in bin423.notes)
+    assert np.isfinite(bin423.attitude["yawspeed"]).all()
+
+
+def test_dataflash_no_imu_warns() -> None:
+    with pytest.warns(UserWarning, match="no IMU"):
+        load(log_path(BIN423))
+
+
+@pytest.mark.parametrize("name", [CMAC, PORTER, BIN408, BIN423])
+def test_load_is_fast(name: str) -> None:
+    t0 = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        load(log_path(name))
+    assert time.perf_counter() - t0 < 10.0
+
+
+def _copy(tmp_path, name: str, data: bytes):
+    p = tmp_path / name
+    p.write_bytes(data)
+    return p
+
+
+@pytest.mark.parametrize("name", [CMAC, BIN423])
+def test_garbled_file_is_a_log_format_error(tmp_path, name: str) -> None:
+    data = bytearray(log_path(name).read_bytes())
+    rng = np.random.default_rng(3)
+    a, b = len(data) // 3, len(data) // 3 + 50_000
+    data[a:b] = rng.integers(0, 256, b - a, dtype=np.uint8).tobytes()
+    p = _copy(tmp_path, "garbled" + log_path(name).suffix, bytes(data))
+    with pytest.raises(LogFormatError, match="garbled.*corrupt"):
+        load(p)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        log = load(p, on_damage="warn")
+    assert any(
+        "corrupt" in str(w.message) and w.category is UserWarning for w in caught
+    )
+    assert len(log.attitude) > 100
+
+
+def test_truncated_tlog_is_a_log_format_error(tmp_path) -> None:
+    data = log_path(CMAC).read_bytes()
+    p = _copy(tmp_path, "cut.tlog", data[: len(data) // 2 + 7])
+    with pytest.raises(LogFormatError, match="cut.tlog: truncated"):
+        load(p)
+
+
+@pytest.mark.parametrize("content", [b"", b"\x00" * 10, b"hello world, not a log" * 50])
+def test_unreadable_files(tmp_path, content: bytes) -> None:
+    p = _copy(tmp_path, "bad.tlog", content)
+    with pytest.raises(LogFormatError, match="bad.tlog"):
+        load(p)
+
+
+def test_missing_file(tmp_path) -> None:
+    with pytest.raises(LogFormatError, match="no such file"):
+        load(tmp_path / "nope.bin")
