@@ -1,4 +1,10 @@
-"""Flight logs: load autopilot logs, measure flight-line and image errors, fit models."""
+"""Flight logs: load autopilot logs, measure flight-line and image errors, fit models.
+
+``load`` reads ``.tlog`` and DataFlash ``.bin`` logs onto the autopilot boot clock;
+``flightline_errors`` / ``image_error`` / ``segment_stats`` measure the lateral and image
+errors per leg and turn; ``fit_yaw`` / ``fit_roll`` / ``fit_log`` fit the eq:gen51 models with
+identifiability checks and ``gains_from_fit`` gives the eq:gen61c gains.
+"""
 
 from __future__ import annotations
 
@@ -8,18 +14,41 @@ from ._errors import (
     MissingMessageError,
     ServoMappingError,
 )
+from .fit import (
+    FitResult,
+    check_closed_loop,
+    fit_axis,
+    fit_log,
+    fit_roll,
+    fit_yaw,
+    gains_from_fit,
+    ratc_gains,
+)
+from .flightline import flightline_errors, image_error, lateral_error, segment_stats
 from .load import FlightLog, load
 from .mission import mission_from_targets, nav_waypoints
 from .servo import ServoChannel
 
 __all__ = [
+    "FitResult",
     "FlightLog",
     "IdentifiabilityError",
     "LogFormatError",
     "MissingMessageError",
     "ServoChannel",
     "ServoMappingError",
+    "check_closed_loop",
+    "fit_axis",
+    "fit_log",
+    "fit_roll",
+    "fit_yaw",
+    "flightline_errors",
+    "gains_from_fit",
+    "image_error",
+    "lateral_error",
     "load",
     "mission_from_targets",
     "nav_waypoints",
+    "ratc_gains",
+    "segment_stats",
 ]
