@@ -12,9 +12,7 @@ _DF_HEAD1 = 0xA3
 _DF_HEAD2 = 0x95
 _DF_FMT = 0x80
 _DF_FMT_LEN = 89
-_DF_TRAILING_GARBAGE = (
-    528  # pymavlink's allowance for garbage at the end of a DataFlash log
-)
+_DF_TRAILING_GARBAGE = 528  # pymavlink's allowance for garbage at the end of a DataFlash log
 
 
 @dataclass(frozen=True)

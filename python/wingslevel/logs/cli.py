@@ -23,12 +23,8 @@ def _parser() -> argparse.ArgumentParser:
         "flight log and derive PD gains by eq:gen61c.",
     )
     p.add_argument("log", type=Path, help=".tlog or DataFlash .bin log")
-    p.add_argument(
-        "--wn", type=float, default=None, help="design natural frequency (rad/s)"
-    )
-    p.add_argument(
-        "--zeta", type=float, default=0.707, help="design damping ratio (default 0.707)"
-    )
+    p.add_argument("--wn", type=float, default=None, help="design natural frequency (rad/s)")
+    p.add_argument("--zeta", type=float, default=0.707, help="design damping ratio (default 0.707)")
     p.add_argument("--axis", choices=("yaw", "roll", "both"), default="yaw")
     p.add_argument(
         "--mode",
@@ -43,12 +39,8 @@ def _parser() -> argparse.ArgumentParser:
         metavar="CH=FUNCTION",
         help="override a servo function, e.g. 4=rudder (repeatable)",
     )
-    p.add_argument(
-        "--throw", type=float, default=None, help="surface throw in degrees at full PWM"
-    )
-    p.add_argument(
-        "--plot", type=Path, default=None, help="write a fit plot (PNG) here"
-    )
+    p.add_argument("--throw", type=float, default=None, help="surface throw in degrees at full PWM")
+    p.add_argument("--plot", type=Path, default=None, help="write a fit plot (PNG) here")
     return p
 
 
@@ -61,17 +53,13 @@ def _plot(log: FlightLog, results: list[FitResult], out: Path) -> None:
     from .fit import log_fit_frame
 
     frame, _ = log_fit_frame(log)
-    fig, axes = plt.subplots(
-        len(results), 1, figsize=(9, 3.2 * len(results)), squeeze=False
-    )
+    fig, axes = plt.subplots(len(results), 1, figsize=(9, 3.2 * len(results)), squeeze=False)
     for ax, r in zip(axes[:, 0], results, strict=True):
         rate, u = ("psi_dot", "rudder") if r.axis == "yaw" else ("phi_dot", "aileron")
         ax.plot(frame.index, frame[rate], lw=0.8, label=f"{rate} (rad/s)")
         if u in frame:
             ax.plot(frame.index, frame[u], lw=0.8, label=f"{u} (rad)")
-        verdict = (
-            f"a1={r.a1:.3g}, a2={r.a2:.3g}" if r.identifiable else "not identifiable"
-        )
+        verdict = f"a1={r.a1:.3g}, a2={r.a2:.3g}" if r.identifiable else "not identifiable"
         ax.set_title(f"{r.axis}: {verdict}")
         ax.set_xlabel("boot time (s)")
         ax.legend(loc="upper right")
@@ -105,18 +93,14 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            log = load(
-                args.log, servo_functions=overrides or None, throws_deg=args.throw
-            )
+            log = load(args.log, servo_functions=overrides or None, throws_deg=args.throw)
     except (WingslevelError, ValueError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     for w in caught:
         print(f"warning: {w.message}", file=out)
     axes = ("yaw", "roll") if args.axis == "both" else (args.axis,)
-    results = [
-        fit_log(log, ax, modes=tuple(args.mode) if args.mode else None) for ax in axes
-    ]
+    results = [fit_log(log, ax, modes=tuple(args.mode) if args.mode else None) for ax in axes]
     status = 0
     for r in results:
         print(r.summary(), file=out)

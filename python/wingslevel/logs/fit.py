@@ -134,9 +134,7 @@ class FitResult:
         if self.identifiable:
             for k in ("a1", "a2", "d"):
                 lo, hi = self.ci[k]
-                lines.append(
-                    f"  {k} = {getattr(self, k):+.5g}   95% CI [{lo:+.5g}, {hi:+.5g}]"
-                )
+                lines.append(f"  {k} = {getattr(self, k):+.5g}   95% CI [{lo:+.5g}, {hi:+.5g}]")
         else:
             lines.append("  NOT IDENTIFIABLE:")
             lines.extend(f"    - {r}" for r in self.reasons)
@@ -166,9 +164,7 @@ class FitResult:
         return "\n".join(lines)
 
 
-def gains_from_fit(
-    a1: float, a2: float, omega_n: float, zeta: float
-) -> tuple[float, float]:
+def gains_from_fit(a1: float, a2: float, omega_n: float, zeta: float) -> tuple[float, float]:
     """PD gains placing the closed loop at ``s^2 + 2 zeta omega_n s + omega_n^2`` (eq:gen61c).
 
     ``k_p = omega_n^2 / a2``, ``k_d = (2 zeta omega_n - a1) / a2``; the closed loop of
@@ -211,9 +207,7 @@ def gains_from_fit(
 ratc_gains = gains_from_fit
 
 
-def closed_loop_poles(
-    a1: float, a2: float, k_p: float, k_d: float
-) -> NDArray[np.complex128]:
+def closed_loop_poles(a1: float, a2: float, k_p: float, k_d: float) -> NDArray[np.complex128]:
     """Roots of ``s^2 + (a1 + a2 k_d) s + a2 k_p``."""
     return np.roots([1.0, a1 + a2 * k_d, a2 * k_p]).astype(complex)
 
@@ -355,9 +349,7 @@ def fit_axis(
     o_name = "aileron" if axis == "yaw" else "rudder"
     nan = float("nan")
     if t.size < MIN_SAMPLES:
-        return _refused(
-            axis, t.size, [f"only {t.size} usable samples (need {MIN_SAMPLES})"]
-        )
+        return _refused(axis, t.size, [f"only {t.size} usable samples (need {MIN_SAMPLES})"])
     order = np.argsort(t)
     t, x, uu = t[order], x[order], uu[order]
     oth = None if oth is None else oth[order]
@@ -379,9 +371,7 @@ def fit_axis(
     X = np.column_stack([-fx[keep], fu[keep], f1[keep]])
     n = int(y.size)
     if n < MIN_SAMPLES:
-        return _refused(
-            axis, n, [f"record too short: {n} samples after the filter transient"]
-        )
+        return _refused(axis, n, [f"record too short: {n} samples after the filter transient"])
     theta, *_ = np.linalg.lstsq(X, y, rcond=None)
     res = y - X @ theta
     ss_tot = float(np.sum((y - y.mean()) ** 2))
@@ -427,9 +417,7 @@ def fit_axis(
         g = float(np.nanmedian(gs))
         diag["groundspeed_median"] = g
         if not g >= GROUND_SPEED_MS:
-            reasons.append(
-                f"on the ground: median groundspeed {g:.2f} m/s (< {GROUND_SPEED_MS:g})"
-            )
+            reasons.append(f"on the ground: median groundspeed {g:.2f} m/s (< {GROUND_SPEED_MS:g})")
     if not snr_u >= SNR_MIN or np.std(uu) < 1e-4:
         reasons.append(
             f"{u_name} not excited: std {np.std(uu):.3g} rad vs noise {nu:.3g} (SNR {snr_u:.1f} < {SNR_MIN:g})"
@@ -610,9 +598,7 @@ def fit_log(
     if log.has("groundspeed"):
         g = float(np.nanmedian(log.groundspeed["groundspeed"].to_numpy()))
         if not g >= GROUND_SPEED_MS:
-            ground.append(
-                f"on the ground: median groundspeed {g:.2f} m/s (< {GROUND_SPEED_MS:g})"
-            )
+            ground.append(f"on the ground: median groundspeed {g:.2f} m/s (< {GROUND_SPEED_MS:g})")
     missing = [n for n in ("attitude", "surfaces") if not log.has(n)]
     if missing:
         from .load import _NEEDS

@@ -132,8 +132,7 @@ def flightline_errors(
     n, e = pos["n"].to_numpy(), pos["e"].to_numpy()
     wp_seq = wps["seq"].to_numpy(dtype=int)
     wp_ne = {
-        int(s): (float(a), float(b))
-        for s, a, b in zip(wp_seq, wps["n"], wps["e"], strict=True)
+        int(s): (float(a), float(b)) for s, a, b in zip(wp_seq, wps["n"], wps["e"], strict=True)
     }
 
     def prev_in_order(s: int) -> int | None:
@@ -145,9 +144,7 @@ def flightline_errors(
     leg_no = np.full(t.shape, -1)
     if log.has("mission_current"):
         mc = log.frame("mission_current")
-        k = np.clip(
-            np.searchsorted(mc.index.to_numpy(), t, "right") - 1, 0, len(mc) - 1
-        )
+        k = np.clip(np.searchsorted(mc.index.to_numpy(), t, "right") - 1, 0, len(mc) - 1)
         cur = mc["seq"].to_numpy(dtype=int)[k]
         last_target: int | None = None
         prev_target: int | None = None
@@ -156,9 +153,7 @@ def flightline_errors(
             if s not in wp_ne:
                 continue
             if s != last_target:
-                prev_target = (
-                    last_target if last_target is not None else prev_in_order(s)
-                )
+                prev_target = last_target if last_target is not None else prev_in_order(s)
                 last_target = s
                 count += 1
             if prev_target is None or prev_target == s:
@@ -182,9 +177,7 @@ def flightline_errors(
     roll = np.interp(t, att.index.to_numpy(dtype=float), att["roll"].to_numpy())
     if log.has("agl"):
         ag = log.frame("agl")
-        agl = np.interp(
-            t, ag.index.to_numpy(dtype=float), ag["agl"].to_numpy(dtype=float)
-        )
+        agl = np.interp(t, ag.index.to_numpy(dtype=float), ag["agl"].to_numpy(dtype=float))
     else:
         agl = np.full(t.shape, np.nan)
     if "vn" in pos and "ve" in pos:
@@ -220,9 +213,7 @@ def flightline_errors(
     )
     df["segment"] = [
         f"{k} {int(f)}->{int(s)} #{int(c)}" if k else ""
-        for k, f, s, c in zip(
-            df["kind"], df["from_seq"], df["to_seq"], df["leg_no"], strict=True
-        )
+        for k, f, s, c in zip(df["kind"], df["from_seq"], df["to_seq"], df["leg_no"], strict=True)
     ]
     keep = ok
     if auto_only:
@@ -273,9 +264,7 @@ def image_error(
 
 def _check_convention(convention: str) -> None:
     if convention not in ("right", "paper"):
-        raise ParameterError(
-            f"convention must be 'right' or 'paper', got {convention!r}"
-        )
+        raise ParameterError(f"convention must be 'right' or 'paper', got {convention!r}")
 
 
 def _stats(x: np.ndarray) -> tuple[float, float, float]:
@@ -325,9 +314,7 @@ def segment_stats(
     for seg, g in order:
         if not seg:
             continue
-        groups.append(
-            (str(seg), str(g["kind"].iloc[0]), errors.index.get_indexer(g.index))
-        )
+        groups.append((str(seg), str(g["kind"].iloc[0]), errors.index.get_indexer(g.index)))
     for kind in ("leg", "turn"):
         m = np.flatnonzero((errors["kind"] == kind).to_numpy())
         if m.size:

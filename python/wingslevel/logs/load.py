@@ -179,23 +179,13 @@ class FlightLog:
             f"{self.path.name}: no {name} data: the log has no {kinds} messages", need
         )
 
-    attitude = property(
-        lambda self: self.frame("attitude"), doc="Attitude and rates (rad)."
-    )
-    position = property(
-        lambda self: self.frame("position"), doc="lat/lon/alt and local n/e/d."
-    )
+    attitude = property(lambda self: self.frame("attitude"), doc="Attitude and rates (rad).")
+    position = property(lambda self: self.frame("position"), doc="lat/lon/alt and local n/e/d.")
     airspeed = property(lambda self: self.frame("airspeed"), doc="Airspeed (m/s).")
-    groundspeed = property(
-        lambda self: self.frame("groundspeed"), doc="Groundspeed (m/s)."
-    )
+    groundspeed = property(lambda self: self.frame("groundspeed"), doc="Groundspeed (m/s).")
     agl = property(lambda self: self.frame("agl"), doc="Height above ground (m).")
-    servos = property(
-        lambda self: self.frame("servos"), doc="Raw PWM per channel (us)."
-    )
-    surfaces = property(
-        lambda self: self.frame("surfaces"), doc="Surface deflections (rad)."
-    )
+    servos = property(lambda self: self.frame("servos"), doc="Raw PWM per channel (us).")
+    surfaces = property(lambda self: self.frame("surfaces"), doc="Surface deflections (rad).")
     nav = property(lambda self: self.frame("nav"), doc="Navigation controller output.")
 
     @property
@@ -237,7 +227,7 @@ def _quiet() -> Iterator[io.StringIO]:
         try:
             sys.stdout.flush()
             sys.stderr.flush()
-            tmp = tempfile.TemporaryFile()  # noqa: SIM115 - closed in finally
+            tmp = tempfile.TemporaryFile()
             for fd in (1, 2):
                 saved.append(os.dup(fd))
                 os.dup2(tmp.fileno(), fd)
@@ -257,9 +247,7 @@ def _mavutil() -> Any:
     try:
         from pymavlink import mavutil
     except ImportError as exc:  # pragma: no cover - pymavlink is a dependency
-        raise ImportError(
-            "wingslevel.logs needs pymavlink: pip install pymavlink"
-        ) from exc
+        raise ImportError("wingslevel.logs needs pymavlink: pip install pymavlink") from exc
     return mavutil
 
 
@@ -276,9 +264,7 @@ def _read_tlog(
     data = path.read_bytes()
     integ = _integrity.check_tlog(data)
     if integ.records == 0:
-        raise LogFormatError(
-            f"{path.name}: no MAVLink packets found ({len(data)} bytes)"
-        )
+        raise LogFormatError(f"{path.name}: no MAVLink packets found ({len(data)} bytes)")
     if integ.bad_fraction > _MAX_BAD_FRACTION:
         _damage(
             path,
@@ -314,9 +300,7 @@ def _read_tlog(
                     n_bad += 1
                     continue
                 if mtype in wanted:
-                    raw.append(
-                        (i, mtype, m.get_srcSystem(), m.get_srcComponent(), m.to_dict())
-                    )
+                    raw.append((i, mtype, m.get_srcSystem(), m.get_srcComponent(), m.to_dict()))
             conn.close()
     except LogFormatError:
         raise
@@ -400,9 +384,7 @@ def _read_dataflash(
     data = path.read_bytes()
     integ = _integrity.check_dataflash(data)
     if integ.records == 0:
-        raise LogFormatError(
-            f"{path.name}: no DataFlash messages found ({len(data)} bytes)"
-        )
+        raise LogFormatError(f"{path.name}: no DataFlash messages found ({len(data)} bytes)")
     if integ.bad_fraction > _MAX_BAD_FRACTION:
         _damage(
             path,
@@ -441,9 +423,7 @@ def _read_dataflash(
                 if fh is not None:
                     fh.close()
     except Exception as exc:
-        raise LogFormatError(
-            f"{path.name}: cannot parse as a DataFlash log: {exc}"
-        ) from exc
+        raise LogFormatError(f"{path.name}: cannot parse as a DataFlash log: {exc}") from exc
     if not counts:
         counts.update({k: len(v) for k, v in out.items()})
     return out, counts
@@ -885,9 +865,7 @@ def _build_dataflash(
     )
     if len(att):
         att["yaw"] = (att["yaw"] + math.pi) % (2 * math.pi) - math.pi
-        imu = _df(
-            _instance0(raw.get("IMU", [])), {"p": "GyrX", "q": "GyrY", "r": "GyrZ"}
-        )
+        imu = _df(_instance0(raw.get("IMU", [])), {"p": "GyrX", "q": "GyrY", "r": "GyrZ"})
         if len(imu) > 1:
             for new, old in (
                 ("rollspeed", "p"),
@@ -896,9 +874,7 @@ def _build_dataflash(
             ):
                 att[new] = np.interp(att.index, imu.index, imu[old])
         else:
-            notes.append(
-                f"{p.name}: no IMU messages; body rates derived by differentiating ATT"
-            )
+            notes.append(f"{p.name}: no IMU messages; body rates derived by differentiating ATT")
             att = _body_rates_from_angles(att)
         frames["attitude"] = _euler_rates(att)
     pos = _df(
@@ -934,12 +910,8 @@ def _build_dataflash(
     frames.update(_agl(ter, rng))
     rcou = raw.get("RCOU", [])
     if rcou:
-        ncols = max(
-            int(k[1:]) for k in rcou[0] if k.startswith("C") and k[1:].isdigit()
-        )
-        frames["servos"] = _df(
-            rcou, {f"servo{i}": f"C{i}" for i in range(1, ncols + 1)}
-        )
+        ncols = max(int(k[1:]) for k in rcou[0] if k.startswith("C") and k[1:].isdigit())
+        frames["servos"] = _df(rcou, {f"servo{i}": f"C{i}" for i in range(1, ncols + 1)})
     nt = _df(
         raw.get("NTUN", []),
         {
@@ -988,9 +960,7 @@ def _build_dataflash(
     org = [r for r in raw.get("ORGN", []) if int(r.get("Type", 0)) == 1]
     if org:
         r = org[-1]
-        home_cands.append(
-            ("ORGN (AHRS home)", (float(r["Lat"]), float(r["Lng"]), float(r["Alt"])))
-        )
+        home_cands.append(("ORGN (AHRS home)", (float(r["Lat"]), float(r["Lng"]), float(r["Alt"]))))
     t_end = max((float(f.index.max()) for f in frames.values() if len(f)), default=0.0)
     md = raw.get("MODE", [])
     times = np.asarray([r["_t"] for r in md])

@@ -160,7 +160,5 @@ def mission_from_targets(log: FlightLog, *, auto_only: bool = True) -> pd.DataFr
     ]
     out = mission_frame(rows)
     if log.home is not None:
-        out["n"], out["e"] = to_local_ne(
-            out["lat"], out["lon"], log.home[0], log.home[1]
-        )
+        out["n"], out["e"] = to_local_ne(out["lat"], out["lon"], log.home[0], log.home[1])
     return out

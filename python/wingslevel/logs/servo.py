@@ -150,9 +150,7 @@ class ServoChannel:
         v = -v if self.reversed else v
         up = self.pwm_max - self.pwm_trim
         down = self.pwm_trim - self.pwm_min
-        return np.asarray(
-            np.where(v >= 0.0, self.pwm_trim + v * up, self.pwm_trim + v * down)
-        )
+        return np.asarray(np.where(v >= 0.0, self.pwm_trim + v * up, self.pwm_trim + v * down))
 
 
 def function_number(value: int | str, channel: int) -> int:
@@ -182,9 +180,7 @@ def function_number(value: int | str, channel: int) -> int:
         if key.lstrip("-").isdigit():
             value = int(key)
         else:
-            known = ", ".join(
-                sorted(n for n in _NAME_TO_FUNCTION if not n[-1].isdigit())
-            )
+            known = ", ".join(sorted(n for n in _NAME_TO_FUNCTION if not n[-1].isdigit()))
             raise ServoMappingError(
                 f"servo channel {channel}: unknown servo function {value!r} (known names: {known})",
                 channel,
@@ -233,14 +229,11 @@ def servo_map(
     overrides = dict(overrides or {})
     for ch in overrides:
         if not 1 <= int(ch) <= n_channels:
-            raise ServoMappingError(
-                f"servo channel {ch}: outside 1..{n_channels}", int(ch)
-            )
+            raise ServoMappingError(f"servo channel {ch}: outside 1..{n_channels}", int(ch))
     assumptions: list[str] = []
     new_style = any(f"SERVO{i}_FUNCTION" in params for i in range(1, n_channels + 1))
     old_style = not new_style and (
-        any(k in params for k in _RCMAP)
-        or any(f"RC{i}_MIN" in params for i in range(1, 9))
+        any(k in params for k in _RCMAP) or any(f"RC{i}_MIN" in params for i in range(1, 9))
     )
     functions: dict[int, int] = {}
     sources: dict[int, str] = {}
@@ -265,9 +258,7 @@ def servo_map(
         if missing:
             functions.update({c: _DEFAULT_FUNCTIONS[c] for c in missing})
             sources.update({c: "assumed" for c in missing})
-            desc = ", ".join(
-                f"{c}={function_name(_DEFAULT_FUNCTIONS[c])}" for c in missing
-            )
+            desc = ", ".join(f"{c}={function_name(_DEFAULT_FUNCTIONS[c])}" for c in missing)
             assumptions.append(
                 f"no SERVOn_FUNCTION / RCMAP_* parameters in the log; assumed ArduPlane "
                 f"default outputs {desc}"
@@ -315,9 +306,7 @@ def servo_map(
             pwm_trim=trim,
             pwm_max=hi,
             reversed=bool(is_rev),
-            source=sources.get(
-                ch, "SERVOn" if new_style else ("RCn" if old_style else "assumed")
-            ),
+            source=sources.get(ch, "SERVOn" if new_style else ("RCn" if old_style else "assumed")),
         )
     return channels, assumptions
 

@@ -59,9 +59,7 @@ def _multisine(
 ) -> np.ndarray:
     freqs = np.geomspace(f_lo, f_hi, n) * rng.uniform(0.97, 1.03, n)
     phases = rng.uniform(0.0, 2.0 * math.pi, n)
-    x = np.sum(
-        np.sin(2.0 * math.pi * freqs[:, None] * t[None, :] + phases[:, None]), axis=0
-    )
+    x = np.sum(np.sin(2.0 * math.pi * freqs[:, None] * t[None, :] + phases[:, None]), axis=0)
     return x * (std / (np.std(x) or 1.0))
 
 
@@ -216,9 +214,7 @@ def write_tlog(
     m = t.size
     phi = truth["phi"].to_numpy() + rng.normal(0, noise.angle_rad, m)
     psi_true = truth["psi"].to_numpy()
-    yaw = (psi_true + rng.normal(0, noise.angle_rad, m) + math.pi) % (
-        2 * math.pi
-    ) - math.pi
+    yaw = (psi_true + rng.normal(0, noise.angle_rad, m) + math.pi) % (2 * math.pi) - math.pi
     pitch = rng.normal(0, noise.angle_rad, m)
     # body rates from Euler rates (theta = 0): p = phi_dot, q = psi_dot sin phi, r = psi_dot cos phi
     phi_t = truth["phi"].to_numpy()
@@ -231,9 +227,7 @@ def write_tlog(
             chans[name].from_normalized(truth[col].to_numpy() / throw)
         )
     pwm[chans["elevator"].channel] = np.full(m, chans["elevator"].pwm_trim)
-    pwm[chans["throttle"].channel] = np.rint(
-        np.full(m, chans["throttle"].from_normalized(0.6))
-    )
+    pwm[chans["throttle"].channel] = np.rint(np.full(m, chans["throttle"].from_normalized(0.6)))
     lat, lon = to_latlon(
         truth["n"].to_numpy() + rng.normal(0, noise.position_m, m),
         truth["e"].to_numpy() + rng.normal(0, noise.position_m, m),
@@ -265,9 +259,7 @@ def write_tlog(
     next_hb = tb[0]
     for i in range(m):
         if tb[i] >= next_hb:
-            add(
-                tb[i], mav.heartbeat_encode(1, 3, 217, 10, 4, 3)
-            )  # fixed wing, ArduPilot, AUTO
+            add(tb[i], mav.heartbeat_encode(1, 3, 217, 10, 4, 3))  # fixed wing, ArduPilot, AUTO
             next_hb += 1.0
         ms = round(tb[i] * 1000)
         add(tb[i], mav.attitude_encode(ms, phi[i], pitch[i], yaw[i], p[i], q[i], r[i]))

@@ -1,0 +1,5 @@
+"""``python -m wingslevel``: the command line."""
+
+from wingslevel.cli import main
+
+raise SystemExit(main())
