@@ -9,6 +9,7 @@ use crate::state::{self, Inputs, State};
 use crate::trim::trim;
 use crate::wind::WindModel;
 use nalgebra::Vector3;
+use rayon::prelude::*;
 
 /// Numeric code of a segment kind in recorded histories: line 0, fillet 1, orbit 2.
 pub fn kind_code(k: SegmentKind) -> u8 {
@@ -346,6 +347,23 @@ impl Simulator {
         }
         Ok((h, end))
     }
+}
+
+/// Run every simulator in `sims` with [`Simulator::run`]`(duration, stop_at_plan_end,
+/// record_every)` in parallel on the current rayon pool (use `pool.install` to choose one).
+///
+/// Each simulator is advanced independently from its own state (no shared mutable data,
+/// no reductions across runs), so result `i` is bit-identical to calling `sims[i].run(..)`
+/// alone, whatever the number of threads. Results keep the order of `sims`.
+pub fn run_batch(
+    sims: &mut [Simulator],
+    duration: f64,
+    stop_at_plan_end: bool,
+    record_every: usize,
+) -> Vec<Result<(History, RunEnd)>> {
+    sims.par_iter_mut()
+        .map(|s| s.run(duration, stop_at_plan_end, record_every))
+        .collect()
 }
 
 /// Trimmed straight-and-level state at the plan start, heading along the first segment.
