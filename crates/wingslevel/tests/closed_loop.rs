@@ -517,3 +517,274 @@ fn blended_half_lies_between_aotc_and_ratc() {
         "{msg}"
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// 4. Roll spikes at path switches, and slewing
+// ---------------------------------------------------------------------------------------
+
+/// Peak |phi| (deg) in the [`SPIKE_WINDOW_S`] after each segment switch, and before the
+/// first switch (after 1 s).
+fn switch_peaks(h: &History) -> (Vec<(f64, f64)>, f64) {
+    let phi = phi_of(h);
+    let n = (SPIKE_WINDOW_S / DT).round() as usize;
+    let mut peaks = Vec::new();
+    let mut first = h.len();
+    for k in 1..h.len() {
+        if h.segment[k] != h.segment[k - 1] {
+            first = first.min(k);
+            let p = phi[k..(k + n).min(h.len())]
+                .iter()
+                .fold(0.0f64, |a, v| a.max(v.abs()));
+            peaks.push((h.t[k], p.to_degrees()));
+        }
+    }
+    let before = phi[(1.0 / DT) as usize..first]
+        .iter()
+        .fold(0.0f64, |a, v| a.max(v.abs()))
+        .to_degrees();
+    (peaks, before)
+}
+
+const SPIKE_WINDOW_S: f64 = 10.0;
+
+/// A yaw loop about twice as fast as the roll loop (roll wn 5, heading wn 10; the paper's
+/// flight-3 situation): RATC on a zig-zag of straight lines with 30 deg turns
+/// (`WaypointMode::Lines`, bisector switching, so the course command steps by 30 deg at
+/// each switch; fillets would give nearly continuous commands, see physics.md) rolls hard
+/// after each switch: the rudder step skids the aircraft and the soft roll loop cannot hold
+/// the wings against `C_ell_beta beta` (measured peaks about 77-79 deg, against 0.01 deg
+/// before the first switch). With course-command slewing at 10 deg/s (no attenuation) the
+/// peak in the 10 s after each switch must be at most half of that without slewing
+/// (measured about 19.5 deg, a factor of about 4). Both runs must finish the plan inside
+/// 60 m of the lines.
+#[test]
+fn slewing_at_least_halves_ratc_roll_spikes_at_switches() {
+    let a = 30f64.to_radians();
+    let pts = [
+        Vector2::new(0.0, 0.0),
+        Vector2::new(600.0, 0.0),
+        Vector2::new(600.0 + 600.0 * a.cos(), 600.0 * a.sin()),
+        Vector2::new(1200.0 + 600.0 * a.cos(), 600.0 * a.sin()),
+    ];
+    let plan = plans::waypoints(&pts, WaypointMode::Lines, 150.0, VA).unwrap();
+    let mut spec = DesignSpec::default();
+    spec.roll.omega_n = 5.0;
+    spec.heading.omega_n = 10.0;
+    let slewed = AutopilotConfig {
+        slew: Some(SlewConfig::new(10f64.to_radians(), 0.0).unwrap()),
+        ..AutopilotConfig::ratc()
+    };
+    let mut sims = vec![
+        simulator(
+            &spec,
+            AutopilotConfig::ratc(),
+            &plan,
+            WindModel::calm(),
+            SEED,
+        ),
+        simulator(&spec, slewed, &plan, WindModel::calm(), SEED),
+    ];
+    let res: Vec<_> = run_batch(&mut sims, 200.0, true, 1)
+        .into_iter()
+        .map(|r| r.unwrap())
+        .collect();
+    let (raw, before) = switch_peaks(&res[0].0);
+    let (slew, _) = switch_peaks(&res[1].0);
+    let (s0, s1) = (
+        summarize(&res[0].0, res[0].1),
+        summarize(&res[1].0, res[1].1),
+    );
+    let msg = format!(
+        "RATC roll wn 5 / heading wn 10, 30 deg line switches: peak |phi| (t, deg) after \
+         switches without slewing {raw:.2?} (before the first switch {before:.2} deg), with \
+         10 deg/s slewing {slew:.2?}; runs {:?} / {:?}, max |e_lat| {:.1} / {:.1} m",
+        s0.end, s1.end, s0.lat_max_m, s1.lat_max_m
+    );
+    println!("{msg}");
+    assert_eq!(raw.len(), 2, "{msg}");
+    assert_eq!(slew.len(), 2, "{msg}");
+    for ((_, r), (_, s)) in raw.iter().zip(&slew) {
+        assert!(
+            *r > 20.0 && *r > 10.0 * before,
+            "no spike without slewing: {msg}"
+        );
+        assert!(*s <= 0.5 * r, "slewing did not halve the spike: {msg}");
+    }
+    for s in [s0, s1] {
+        assert!(s.end == RunEnd::PlanFinished && s.lat_max_m < 60.0, "{msg}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// 5. Image footprint
+// ---------------------------------------------------------------------------------------
+
+/// On attitudes from an AOTC figure-eight flight (left and right turns, straight legs),
+/// a nadir camera's footprint with pitch and heading error set to zero (theta = 0, track
+/// along the heading) has cross-track part `-h tan(phi)`: magnitude `h tan|phi|`, to the
+/// left when banking right (right-positive convention), along-track part zero; adding the
+/// lateral error gives exactly `image::image_error`. With the flown pitch the cross-track
+/// part is `-h tan(phi) / cos(theta)` (heading along the track). 150 m AGL, tolerance
+/// 1e-9 relative.
+#[test]
+fn footprint_cross_track_is_h_tan_phi() {
+    let plan = FigureEight::default().plan().unwrap();
+    let mut sim = simulator(
+        &DesignSpec::default(),
+        AutopilotConfig::aotc(),
+        &plan,
+        WindModel::calm(),
+        SEED,
+    );
+    let (h, _) = sim.run(110.0, true, 10).unwrap();
+    let cam = Camera::nadir();
+    let agl = 150.0;
+    let (mut n_right, mut n_left, mut phi_max) = (0, 0, 0.0f64);
+    for k in 0..h.len() {
+        let e = &h.euler[3 * k..3 * k + 3];
+        let (phi, theta, psi) = (e[0], e[1], e[2]);
+        let e_right = h.lateral_error[k];
+        let want = -agl * phi.tan();
+        let tol = 1e-9 * agl;
+        let off = cam
+            .ground_offset_euler(phi, 0.0, psi, agl)
+            .unwrap()
+            .to_track(psi);
+        let msg = format!(
+            "t {:.2} s, phi {:.3} deg: cross {:.6} m vs -h tan(phi) {want:.6} m, along {:.3e} m",
+            h.t[k],
+            phi.to_degrees(),
+            off.cross,
+            off.along
+        );
+        assert!(
+            (off.cross - want).abs() < tol && off.along.abs() < tol,
+            "{msg}"
+        );
+        assert!(
+            (off.cross.abs() - agl * phi.abs().tan()).abs() < tol,
+            "magnitude: {msg}"
+        );
+        if phi > 0.01 {
+            assert!(off.cross < 0.0, "banking right must look left: {msg}");
+            n_right += 1;
+        } else if phi < -0.01 {
+            assert!(off.cross > 0.0, "banking left must look right: {msg}");
+            n_left += 1;
+        }
+        phi_max = phi_max.max(phi.abs());
+        let r0 = nalgebra::Rotation3::from_euler_angles(phi, 0.0, psi);
+        let img = cam
+            .image_offset(r0.matrix(), agl, psi, e_right)
+            .unwrap()
+            .cross;
+        let scalar = image::image_error(e_right, phi, agl, Convention::RightPositive);
+        assert!(
+            (img - scalar).abs() < tol,
+            "image offset {img} vs eq:FOVerror1 {scalar}: {msg}"
+        );
+        // the flown attitude (pitch included), resolved along the heading
+        let x = State::from_column_slice(&h.state[13 * k..13 * k + 13]);
+        let full = cam.ground_offset_state(&x, agl).unwrap().to_track(psi);
+        let want_full = -agl * phi.tan() / theta.cos();
+        assert!(
+            (full.cross - want_full).abs() < 1e-7 * agl,
+            "full attitude cross {} vs {want_full}: {msg}",
+            full.cross
+        );
+    }
+    println!(
+        "footprint: {} samples, {n_right} banked right, {n_left} banked left, max |phi| {:.1} deg",
+        h.len(),
+        phi_max.to_degrees()
+    );
+    assert!(
+        n_right > 20 && n_left > 20 && phi_max > 0.3,
+        "both bank signs flown"
+    );
+}
+
+// ---------------------------------------------------------------------------------------
+// 6. Determinism
+// ---------------------------------------------------------------------------------------
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// Bitwise equality of two histories (every float column compared by its bits).
+fn identical(a: &History, b: &History) -> bool {
+    let cols = |h: &History| {
+        [
+            bits(&h.t),
+            bits(&h.state),
+            bits(&h.inputs),
+            bits(&h.euler),
+            bits(&h.va),
+            bits(&h.alpha),
+            bits(&h.beta),
+            bits(&h.chi),
+            bits(&h.commands),
+            bits(&h.lateral_error),
+            bits(&h.wind_ned),
+        ]
+    };
+    cols(a) == cols(b) && a.segment == b.segment && a.kind == b.kind
+}
+
+/// Same seed, same result, bit for bit: a simulator re-run after `reset` with its seed,
+/// a second simulator built alike, and `run_batch` on pools of 1 and 2 threads all give
+/// the histories of single runs; a different gust seed gives a different history (so the
+/// comparison can fail). Windy rectangle with gusts, AOTC, RATC and the blend, 20 s.
+#[test]
+fn single_and_batched_runs_are_bit_identical() {
+    let plan = Rectangle::default().plan().unwrap();
+    let spec = DesignSpec::default();
+    let dur = 20.0;
+    let make = || -> Vec<Simulator> {
+        [(AutopilotConfig::aotc(), 1), (AutopilotConfig::ratc(), 2)]
+            .into_iter()
+            .chain([
+                (AutopilotConfig::blended(0.5).unwrap(), 3),
+                (AutopilotConfig::ratc(), 4),
+            ])
+            .map(|(cfg, seed)| simulator(&spec, cfg, &plan, windy(seed), seed))
+            .collect()
+    };
+    let single: Vec<History> = make()
+        .into_iter()
+        .map(|mut s| s.run(dur, true, 1).unwrap().0)
+        .collect();
+
+    // re-run after reset, and a second identical simulator
+    let mut s = make().remove(1);
+    let first = s.run(dur, true, 1).unwrap().0;
+    s.reset(2, None).unwrap();
+    let again = s.run(dur, true, 1).unwrap().0;
+    assert!(identical(&first, &again), "re-run after reset differs");
+    assert!(identical(&first, &single[1]), "second simulator differs");
+    s.reset(99, None).unwrap();
+    let other = s.run(dur, true, 1).unwrap().0;
+    assert!(
+        !identical(&first, &other),
+        "a different gust seed gave the same flight"
+    );
+
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut sims = make();
+        let batch = pool.install(|| run_batch(&mut sims, dur, true, 1));
+        assert_eq!(batch.len(), single.len());
+        for (i, (b, s)) in batch.into_iter().zip(&single).enumerate() {
+            let (b, end) = b.unwrap();
+            assert_eq!(end, RunEnd::Duration);
+            assert!(
+                identical(&b, s),
+                "batch run {i} on {threads} thread(s) differs from its single run"
+            );
+        }
+    }
+}
