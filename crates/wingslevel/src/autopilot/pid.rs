@@ -94,6 +94,10 @@ mod tests {
         let v = i.value;
         i.update(1.0, 0.01, 10.0, 1.0, 1.0);
         assert_eq!(i.value, v, "no growth into the saturation");
+        // the trapezoid averages the previous error (+1) with the new one (-1): the first
+        // unwinding step adds 0, the next one decreases the state
+        i.update(-1.0, 0.01, 10.0, 1.0, 1.0);
+        assert_eq!(i.value, v, "trapezoid of +1 and -1");
         i.update(-1.0, 0.01, 10.0, 1.0, 1.0);
         assert!(i.value < v, "unwinds out of it");
     }
