@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 import wingslevel as wl
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"

@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-
 import wingslevel as wl
 
 
@@ -60,7 +59,9 @@ def test_linear_model_coefficients_and_modes(aerosonde: wl.Aircraft, trim25: wl.
     ev = np.linalg.eigvals(a)
     for want in (-22.44, complex(-1.14, 4.66), 0.089):
         assert np.min(np.abs(ev - want)) < 0.01, (want, ev)
-    np.testing.assert_allclose(np.sort_complex(ev), np.sort_complex(lm.lateral_eigenvalues()), atol=1e-9)
+    np.testing.assert_allclose(
+        np.sort_complex(ev), np.sort_complex(lm.lateral_eigenvalues()), atol=1e-9
+    )
     al, _ = lm.longitudinal_ss()
     evl = np.linalg.eigvals(al)
     for want in (complex(-4.88, 9.87), complex(-0.105, 0.489)):
@@ -92,7 +93,9 @@ def test_trim_is_an_equilibrium_of_step(aerosonde: wl.Aircraft, trim25: wl.Trim)
     assert np.max(np.abs(fm[:3])) < 1e-8
 
 
-def test_step_batch_matches_step_and_works_in_place(aerosonde: wl.Aircraft, trim25: wl.Trim) -> None:
+def test_step_batch_matches_step_and_works_in_place(
+    aerosonde: wl.Aircraft, trim25: wl.Trim
+) -> None:
     d = wl.Dynamics(aerosonde)
     rng = np.random.default_rng(3)
     n = 600  # more than one parallel chunk
@@ -123,7 +126,9 @@ def test_step_batch_matches_step_and_works_in_place(aerosonde: wl.Aircraft, trim
         (lambda d, x, u: d.step_batch(np.zeros((3, 12)), np.zeros((3, 4))), ValueError, "states"),
         (lambda d, x, u: d.step_batch(np.tile(x, (3, 1)), np.zeros((2, 4))), ValueError, "rows"),
         (
-            lambda d, x, u: d.step_batch(np.tile(x, (2, 1)).astype(np.float32), np.tile(u, (2, 1)), inplace=True),
+            lambda d, x, u: d.step_batch(
+                np.tile(x, (2, 1)).astype(np.float32), np.tile(u, (2, 1)), inplace=True
+            ),
             TypeError,
             "float64",
         ),

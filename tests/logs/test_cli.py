@@ -9,9 +9,7 @@ from wingslevel.logs.cli import main
 def test_cli_synthetic_prints_gains(synthetic, capsys, tmp_path) -> None:
     path, _ = synthetic
     png = tmp_path / "fit.png"
-    rc = main(
-        [str(path), "--wn", "3", "--zeta", "0.7", "--axis", "both", "--plot", str(png)]
-    )
+    rc = main([str(path), "--wn", "3", "--zeta", "0.7", "--axis", "both", "--plot", str(png)])
     out = capsys.readouterr().out
     assert rc == 0, out
     assert out.count("k_p =") == 2

@@ -26,12 +26,8 @@ def syn_log(synthetic):
 def test_synthetic_round_trip_time_base_and_mapping(syn_log, synthetic) -> None:
     _, truth = synthetic
     assert syn_log.rate_hz("attitude") == pytest.approx(50, rel=1e-3)
-    assert syn_log.attitude.index[0] == pytest.approx(
-        100.0
-    )  # boot clock, not GCS stamps
-    assert syn_log.attitude.index[-1] - syn_log.attitude.index[0] == pytest.approx(
-        120.0, abs=0.05
-    )
+    assert syn_log.attitude.index[0] == pytest.approx(100.0)  # boot clock, not GCS stamps
+    assert syn_log.attitude.index[-1] - syn_log.attitude.index[0] == pytest.approx(120.0, abs=0.05)
     assert list(syn_log.modes["mode"]) == ["AUTO"]
     ch = syn_log.servo_channels
     assert (ch[4].name, ch[4].reversed, ch[4].pwm_trim) == ("rudder", True, 1480)
@@ -47,9 +43,7 @@ def test_synthetic_round_trip_time_base_and_mapping(syn_log, synthetic) -> None:
 @pytest.mark.parametrize(
     ("axis", "k1", "k2"), [("yaw", "a_psi1", "a_psi2"), ("roll", "a_phi1", "a_phi2")]
 )
-def test_fit_recovers_aerosonde_within_5_percent(
-    syn_log, axis: str, k1: str, k2: str
-) -> None:
+def test_fit_recovers_aerosonde_within_5_percent(syn_log, axis: str, k1: str, k2: str) -> None:
     r = fit_log(syn_log, axis)
     assert r.identifiable, r.reasons
     assert r.a1 == pytest.approx(AEROSONDE[k1], rel=0.05)
@@ -101,9 +95,7 @@ def test_collinear_inputs_are_not_identifiable(syn_log) -> None:
 
 
 @pytest.mark.parametrize("which", ["bin408", "bin423"])
-def test_ground_logs_are_not_identifiable(
-    which: str, request: pytest.FixtureRequest
-) -> None:
+def test_ground_logs_are_not_identifiable(which: str, request: pytest.FixtureRequest) -> None:
     log = request.getfixturevalue(which)
     for axis in ("yaw", "roll"):
         r = fit_log(log, axis)

@@ -29,9 +29,7 @@ def test_cross_track_sign_right_positive() -> None:
 
 
 def test_image_error_conventions() -> None:
-    df = pd.DataFrame(
-        {"e_right": [2.0, 2.0], "roll": [0.0, np.radians(10)], "agl": [100.0, 100.0]}
-    )
+    df = pd.DataFrame({"e_right": [2.0, 2.0], "roll": [0.0, np.radians(10)], "agl": [100.0, 100.0]})
     right = image_error(df, "log")
     np.testing.assert_allclose(right, [2.0, 2.0 - 100 * np.tan(np.radians(10))])
     paper = image_error(df, 150.0, convention="paper")
@@ -48,10 +46,7 @@ def test_cmac_xtrack_matches_autopilot_with_opposite_sign(cmac) -> None:
     # racetrack legs 2->3 and 4->5 and the DO_JUMP leg 5->2 are flown
     assert {"leg 2->3", "leg 4->5"} <= {s.rsplit(" #", 1)[0] for s in err["segment"]}
     assert (
-        (
-            err["from_seq"].astype(int).astype(str)
-            + err["to_seq"].astype(int).astype(str)
-        )
+        (err["from_seq"].astype(int).astype(str) + err["to_seq"].astype(int).astype(str))
         .str.contains("52")
         .any()
     )
@@ -74,9 +69,7 @@ def test_porter_targets_fallback_xtrack(porter) -> None:
 
 
 def test_segment_stats_layout(cmac) -> None:
-    paper = pd.read_csv(
-        __import__("conftest").DATA / "paper_flight_tables.csv", comment="#"
-    )
+    paper = pd.read_csv(__import__("conftest").DATA / "paper_flight_tables.csv", comment="#")
     err = flightline_errors(cmac)
     st = segment_stats(
         err, agls=(150, 450, "log"), convention="paper", flight="cmac", controller="L1"
@@ -89,12 +82,8 @@ def test_segment_stats_layout(cmac) -> None:
     lat = -legs["e_right"].to_numpy()
     assert row["lat_mean_m"] == pytest.approx(lat.mean())
     assert row["lat_std_m"] == pytest.approx(lat.std(ddof=0))
-    assert row["lat_rms_m"] ** 2 == pytest.approx(
-        row["lat_mean_m"] ** 2 + row["lat_std_m"] ** 2
-    )
+    assert row["lat_rms_m"] ** 2 == pytest.approx(row["lat_mean_m"] ** 2 + row["lat_std_m"] ** 2)
     img = -(legs["e_right"] - 450 * np.tan(legs["roll"]))
     assert row["img450_mean_m"] == pytest.approx(img.mean())
     # turns bank much more than legs, so their 450 m image error is larger
-    assert (
-        st.set_index("segment").loc["all_turns", "img450_rms_m"] > row["img450_rms_m"]
-    )
+    assert st.set_index("segment").loc["all_turns", "img450_rms_m"] > row["img450_rms_m"]

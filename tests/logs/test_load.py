@@ -65,9 +65,7 @@ def test_servo_function_override() -> None:
     assert log.servo_channels[1].name == "rudder"
     assert log.servo_channels[1].source == "user"
     pwm = log.servos["servo1"].to_numpy()
-    expected = np.radians(30) * np.where(
-        pwm >= 1500, (pwm - 1500) / 400, (pwm - 1500) / 400
-    )
+    expected = np.radians(30) * np.where(pwm >= 1500, (pwm - 1500) / 400, (pwm - 1500) / 400)
     np.testing.assert_allclose(log.surfaces["rudder"], expected)
 
 
@@ -165,15 +163,12 @@ def test_dataflash_parameters_and_rudder_function(name: str, bin408, bin423) -> 
         "rudder",
     ]
     assert all(
-        (ch[i].pwm_min, ch[i].pwm_max, ch[i].reversed) == (1100, 1900, False)
-        for i in (1, 2, 3, 4)
+        (ch[i].pwm_min, ch[i].pwm_max, ch[i].reversed) == (1100, 1900, False) for i in (1, 2, 3, 4)
     )
     assert ch[3].pwm_trim == 1100
     assert log.rate_hz("attitude") == pytest.approx(25, abs=1)
     assert log.rate_hz("groundspeed") == pytest.approx(5, abs=0.3)
-    assert (
-        log.groundspeed["groundspeed"].median() < 2.0
-    )  # ground logs (4.2: GPS noise, 6 sats)
+    assert log.groundspeed["groundspeed"].median() < 2.0  # ground logs (4.2: GPS noise, 6 sats)
     assert log.params["WP_RADIUS"] == 90 and log.params["NAVL1_PERIOD"] == 17
     assert len(log.mission) == 0
 
@@ -243,28 +238,26 @@ def test_garbled_file_is_a_log_format_error(tmp_path, name: str) -> None:
     a, b = len(data) // 3, len(data) // 3 + 50_000
     data[a:b] = rng.integers(0, 256, b - a, dtype=np.uint8).tobytes()
     p = _copy(tmp_path, "garbled" + log_path(name).suffix, bytes(data))
-    with pytest.raises(LogFormatError, match="garbled.*corrupt"):
+    with pytest.raises(LogFormatError, match=r"garbled.*corrupt"):
         load(p)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         log = load(p, on_damage="warn")
-    assert any(
-        "corrupt" in str(w.message) and w.category is UserWarning for w in caught
-    )
+    assert any("corrupt" in str(w.message) and w.category is UserWarning for w in caught)
     assert len(log.attitude) > 100
 
 
 def test_truncated_tlog_is_a_log_format_error(tmp_path) -> None:
     data = log_path(CMAC).read_bytes()
     p = _copy(tmp_path, "cut.tlog", data[: len(data) // 2 + 7])
-    with pytest.raises(LogFormatError, match="cut.tlog: truncated"):
+    with pytest.raises(LogFormatError, match=r"cut\.tlog: truncated"):
         load(p)
 
 
 @pytest.mark.parametrize("content", [b"", b"\x00" * 10, b"hello world, not a log" * 50])
 def test_unreadable_files(tmp_path, content: bytes) -> None:
     p = _copy(tmp_path, "bad.tlog", content)
-    with pytest.raises(LogFormatError, match="bad.tlog"):
+    with pytest.raises(LogFormatError, match=r"bad\.tlog"):
         load(p)
 
 

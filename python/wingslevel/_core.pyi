@@ -1,0 +1,292 @@
+"""Type stubs of the native module ``wingslevel._core`` (hand-written, checked by stubtest)."""
+
+from typing import Any, final
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "Aircraft",
+    "AutopilotSpec",
+    "Dynamics",
+    "LinearModel",
+    "Plan",
+    "Simulator",
+    "Trim",
+    "Wind",
+    "autopilot_spec",
+    "linear_model",
+    "plan_circle",
+    "plan_dubins",
+    "plan_figure_eight",
+    "plan_rectangle",
+    "plan_waypoints",
+    "ratc_gains",
+    "roll_gains",
+    "run_batch",
+    "trim",
+]
+
+__version__: str
+
+_F = npt.NDArray[np.float64]
+_ArrayLike = npt.ArrayLike
+
+@final
+class Aircraft:
+    @staticmethod
+    def preset(name: str) -> Aircraft: ...
+    @staticmethod
+    def presets() -> list[str]: ...
+    @staticmethod
+    def from_toml(text: str) -> Aircraft: ...
+    def to_toml(self) -> str: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    @property
+    def name(self) -> str: ...
+    def __getitem__(self, key: str, /) -> Any: ...
+    def __getattr__(self, name: str) -> Any: ...
+    def __eq__(self, other: object, /) -> bool: ...
+
+@final
+class Dynamics:
+    def __new__(cls, aircraft: Aircraft, dt: float = 0.01) -> Dynamics: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def aircraft(self) -> Aircraft: ...
+    def forces_moments(
+        self, state: _ArrayLike, inputs: _ArrayLike, wind_ned: _ArrayLike | None = None
+    ) -> _F: ...
+    def derivatives(
+        self, state: _ArrayLike, inputs: _ArrayLike, wind_ned: _ArrayLike | None = None
+    ) -> _F: ...
+    def air_data(
+        self, state: _ArrayLike, wind_ned: _ArrayLike | None = None
+    ) -> tuple[float, float, float]: ...
+    def step(
+        self, state: _ArrayLike, inputs: _ArrayLike, wind_ned: _ArrayLike | None = None
+    ) -> _F: ...
+    def step_batch(
+        self,
+        states: _ArrayLike,
+        inputs: _ArrayLike,
+        wind_ned: _ArrayLike | None = None,
+        *,
+        inplace: bool = False,
+    ) -> _F: ...
+
+@final
+class Trim:
+    @property
+    def state(self) -> _F: ...
+    @property
+    def inputs(self) -> _F: ...
+    @property
+    def va(self) -> float: ...
+    @property
+    def gamma(self) -> float: ...
+    @property
+    def radius(self) -> float: ...
+    @property
+    def alpha(self) -> float: ...
+    @property
+    def beta(self) -> float: ...
+    @property
+    def phi(self) -> float: ...
+    @property
+    def theta(self) -> float: ...
+    @property
+    def residual(self) -> float: ...
+    @property
+    def iterations(self) -> int: ...
+
+def trim(aircraft: Aircraft, va: float, gamma: float = 0.0, radius: float = ...) -> Trim: ...
+
+@final
+class LinearModel:
+    @property
+    def va(self) -> float: ...
+    @property
+    def a_phi1(self) -> float: ...
+    @property
+    def a_phi2(self) -> float: ...
+    @property
+    def a_beta1(self) -> float: ...
+    @property
+    def a_beta2(self) -> float: ...
+    @property
+    def a_psi1(self) -> float: ...
+    @property
+    def a_psi2(self) -> float: ...
+    @property
+    def a_theta1(self) -> float: ...
+    @property
+    def a_theta2(self) -> float: ...
+    @property
+    def a_theta3(self) -> float: ...
+    @property
+    def a_v1(self) -> float: ...
+    @property
+    def a_v2(self) -> float: ...
+    @property
+    def a_v3(self) -> float: ...
+    @property
+    def dthrust_ddelta_t(self) -> float: ...
+    @property
+    def dthrust_dva(self) -> float: ...
+    def lateral_ss(self) -> tuple[_F, _F]: ...
+    def longitudinal_ss(self) -> tuple[_F, _F]: ...
+    def lateral_eigenvalues(self) -> npt.NDArray[np.complex128]: ...
+    def longitudinal_eigenvalues(self) -> npt.NDArray[np.complex128]: ...
+    @staticmethod
+    def names() -> tuple[list[str], list[str], list[str], list[str]]: ...
+
+def linear_model(aircraft: Aircraft, trim: Trim) -> LinearModel: ...
+def ratc_gains(
+    a_psi1: float, a_psi2: float, omega_n: float, zeta: float
+) -> tuple[float, float]: ...
+def roll_gains(
+    a_phi1: float, a_phi2: float, omega_n: float, zeta: float
+) -> tuple[float, float]: ...
+
+@final
+class Plan:
+    @property
+    def label(self) -> str: ...
+    @property
+    def altitude_m(self) -> float: ...
+    @property
+    def airspeed_mps(self) -> float: ...
+    def segments(self) -> list[dict[str, Any]]: ...
+    def start(self) -> tuple[float, float, float]: ...
+
+def plan_figure_eight(
+    side_m: float = 500.0,
+    fillet_radius_m: float = 120.0,
+    center: tuple[float, float] = ...,
+    altitude_m: float = 150.0,
+    airspeed_mps: float = 25.0,
+    repeat: bool = False,
+) -> Plan: ...
+def plan_circle(
+    radius_m: float = 300.0,
+    center: tuple[float, float] = ...,
+    clockwise: bool = True,
+    turns: float | None = ...,
+    altitude_m: float = 150.0,
+    airspeed_mps: float = 25.0,
+) -> Plan: ...
+def plan_rectangle(
+    length_m: float = 800.0,
+    width_m: float = 400.0,
+    heading_rad: float = 0.0,
+    clockwise: bool = True,
+    fillet_radius_m: float = 120.0,
+    center: tuple[float, float] = ...,
+    altitude_m: float = 150.0,
+    airspeed_mps: float = 25.0,
+    repeat: bool = False,
+) -> Plan: ...
+def plan_waypoints(
+    points: list[tuple[float, float]],
+    fillet_radius_m: float | None = None,
+    altitude_m: float = 150.0,
+    airspeed_mps: float = 25.0,
+    repeat: bool = False,
+) -> Plan: ...
+def plan_dubins(
+    poses: list[tuple[float, float, float]],
+    radius_m: float = 120.0,
+    altitude_m: float = 150.0,
+    airspeed_mps: float = 25.0,
+) -> Plan: ...
+
+@final
+class Wind:
+    def __new__(
+        cls,
+        steady_ned: tuple[float, float, float] = ...,
+        gusts: str = "none",
+        seed: int = 0,
+        agl_m: float = 150.0,
+    ) -> Wind: ...
+    @staticmethod
+    def dryden(
+        steady_ned: tuple[float, float, float],
+        lengths_m: tuple[float, float, float],
+        sigmas_mps: tuple[float, float, float],
+        seed: int = 0,
+    ) -> Wind: ...
+    @property
+    def steady_ned(self) -> tuple[float, float, float]: ...
+    @property
+    def gusts(self) -> str: ...
+    @property
+    def seed(self) -> int: ...
+
+@final
+class AutopilotSpec:
+    @property
+    def name(self) -> str: ...
+    @property
+    def kappa(self) -> float: ...
+    @property
+    def slewing(self) -> bool: ...
+    def gains(self, aircraft: Aircraft, va: float = 25.0) -> dict[str, float]: ...
+
+def autopilot_spec(
+    kappa: float,
+    *,
+    roll_wn: float | None = None,
+    roll_zeta: float | None = None,
+    course_zeta: float | None = None,
+    w_chi: float | None = None,
+    heading_wn: float | None = None,
+    heading_zeta: float | None = None,
+    phi_max_rad: float | None = None,
+    aotc_rudder: str = "yaw_damper",
+    slew_rate: float | None = None,
+    slew_tau: float = 0.0,
+    roll_ki: float = 0.0,
+    gains: dict[str, float] | None = None,
+    name: str | None = None,
+) -> AutopilotSpec: ...
+
+@final
+class Simulator:
+    def __new__(
+        cls,
+        aircraft: Aircraft,
+        autopilot: AutopilotSpec,
+        plan: Plan,
+        wind: Wind | None = None,
+        dt: float = 0.01,
+        chi_inf: float | None = None,
+        k_path: float | None = None,
+        k_orbit: float | None = None,
+        seed: int | None = None,
+    ) -> Simulator: ...
+    def reset(self, seed: int | None = None, state: list[float] | None = None) -> None: ...
+    def run(
+        self, duration: float, until_plan_end: bool = True, record_every: int = 1
+    ) -> dict[str, Any]: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def state(self) -> _F: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def finished(self) -> bool: ...
+    @property
+    def autopilot_name(self) -> str: ...
+    @property
+    def plan_label(self) -> str: ...
+    @property
+    def aircraft_name(self) -> str: ...
+    def gains(self) -> dict[str, float]: ...
+
+def run_batch(
+    simulators: list[Simulator], duration: float, until_plan_end: bool = True, record_every: int = 1
+) -> list[dict[str, Any]]: ...

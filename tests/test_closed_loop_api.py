@@ -1,0 +1,106 @@
+"""Closed-loop flights through the Python API: the paper's qualitative findings, the table
+layout, determinism and bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+import wingslevel as wl
+
+WIND = (0.0, 3.0, 0.0)  # 3 m/s from the west
+
+
+def fly(ac: wl.Aircraft, ap: wl.AutopilotSpec, plan: wl.Plan, seed: int = 1) -> wl.FlightResult:
+    return wl.Simulator(ac, ap, plan, wl.Wind(WIND, "light", seed=seed)).run()
+
+
+def test_ratc_trades_tracking_for_roll_and_image_error(aerosonde: wl.Aircraft) -> None:
+    plan = wl.plans.rectangle()
+    a = fly(aerosonde, wl.autopilots.aotc(), plan).stats().set_index("segment").loc["whole"]
+    r = fly(aerosonde, wl.autopilots.ratc(), plan).stats().set_index("segment").loc["whole"]
+    assert r.roll_rms_deg < a.roll_rms_deg / 2, (a.roll_rms_deg, r.roll_rms_deg)
+    assert r.img450_rms_m < a.img450_rms_m / 2, (a.img450_rms_m, r.img450_rms_m)
+    assert r.lat_std_m > a.lat_std_m, (a.lat_std_m, r.lat_std_m)
+
+
+def test_stats_layout_and_identities(aerosonde: wl.Aircraft, shared_dir) -> None:
+    res = fly(aerosonde, wl.autopilots.aotc(), wl.plans.circle())
+    assert res.end == "plan_finished"
+    st = res.stats(agl=(150, 450))
+    paper = pd.read_csv(shared_dir / "data" / "paper_flight_tables.csv", comment="#")
+    shared_cols = [c for c in paper.columns if c not in ("flight",)]
+    assert set(shared_cols) <= set(st.columns)
+    w = st.set_index("segment").loc["whole"]
+    assert w.img450_rms_m == pytest.approx(np.hypot(w.img450_mean_m, w.img450_std_m), rel=1e-9)
+    # conventions differ only in the sign of the means
+    right = res.stats(convention="right").set_index("segment").loc["whole"]
+    assert right.img450_mean_m == pytest.approx(-w.img450_mean_m)
+    assert right.img450_std_m == pytest.approx(w.img450_std_m)
+    # in a clockwise orbit AOTC banks right: image error mean ~ h tan(phi_mean), paper sign
+    assert w.roll_mean_deg > 5
+    assert w.img450_mean_m == pytest.approx(450 * np.tan(np.radians(w.roll_mean_deg)), rel=0.1)
+    df = res.to_pandas()
+    assert len(df) == len(res.t) and {"phi", "beta", "delta_r", "lateral_error"} <= set(df.columns)
+
+
+def test_batch_equals_single_runs(aerosonde: wl.Aircraft) -> None:
+    plan = wl.plans.figure_eight()
+    sims = [
+        wl.Simulator(aerosonde, wl.autopilots.ratc(), plan, wl.Wind(WIND, "light", seed=s))
+        for s in (1, 2, 3)
+    ]
+    batch = wl.run_batch(sims, 60.0)
+    for s, b in zip((1, 2, 3), batch, strict=True):
+        single = wl.Simulator(
+            aerosonde, wl.autopilots.ratc(), plan, wl.Wind(WIND, "light", seed=s)
+        ).run(60.0)
+        np.testing.assert_array_equal(single.state, b.state)
+    assert not np.array_equal(batch[0].state, batch[1].state)
+
+
+def test_user_gains_are_accepted(aerosonde: wl.Aircraft) -> None:
+    synthesized = wl.autopilots.ratc().gains(aerosonde)
+    spec = wl.autopilots.ratc(gains=synthesized)
+    a = wl.Simulator(aerosonde, spec, wl.plans.rectangle()).run(30.0)
+    b = wl.Simulator(aerosonde, wl.autopilots.ratc(), wl.plans.rectangle()).run(30.0)
+    np.testing.assert_array_equal(a.state, b.state)
+    with pytest.raises(ValueError, match="unknown gain"):
+        wl.autopilots.ratc(gains={"rudder_magic": 1.0})
+
+
+@pytest.mark.parametrize(
+    ("build", "match"),
+    [
+        (lambda: wl.autopilots.blended(1.5), "kappa"),
+        (lambda: wl.plans.circle(radius_m=-10), "radius"),
+        (lambda: wl.plans.figure_eight(side_m=100, fillet_radius_m=120), "radius"),
+        (lambda: wl.Wind((0, 0, 0), "hurricane"), "gusts"),
+        (lambda: wl.autopilots.ratc(heading_wn=0.0), "omega_n"),
+        (lambda: wl.autopilots.aotc(slew_rate_deg_s=-1.0), "rate"),
+    ],
+)
+def test_bad_closed_loop_input(build, match) -> None:
+    with pytest.raises(ValueError, match=match):
+        build()
+
+
+def test_simulator_type_checks(aerosonde: wl.Aircraft) -> None:
+    with pytest.raises(TypeError, match="plan"):
+        wl.Simulator(aerosonde, wl.autopilots.ratc(), "rectangle")  # type: ignore[arg-type]
+    sim = wl.Simulator(aerosonde, wl.autopilots.ratc(), wl.plans.rectangle())
+    with pytest.raises(ValueError, match="duration"):
+        sim.run(-1.0)
+
+
+def test_compare_job_runs_and_reports_ratios(tmp_path) -> None:
+    from wingslevel import compare
+
+    res = compare.run_compare(seeds=(1,), progress=False)
+    assert set(res.table.flight) == {1, 2, 3}
+    assert (res.per_seed.end == "plan_finished").all()
+    # the paper's qualitative finding on roll holds on every plan
+    assert (res.ratios.roll_rms_sim > 1.5).all(), res.ratios
+    files = compare.write_outputs(res, tmp_path)
+    assert any(f.suffix == ".png" for f in files) and (tmp_path / "flight_tables.csv").exists()
+    assert "Minion" in (tmp_path / "tables.txt").read_text()
