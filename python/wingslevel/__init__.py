@@ -9,7 +9,7 @@ Units are SI (m, s, kg, rad) everywhere; degrees appear only in printed tables a
 
 from __future__ import annotations
 
-from wingslevel import autopilots, plans
+from wingslevel import autopilots, design, plans
 from wingslevel._core import (
     Aircraft,
     AutopilotSpec,
@@ -52,6 +52,7 @@ __all__ = [
     "WingslevelError",
     "__version__",
     "autopilots",
+    "design",
     "linear_model",
     "plans",
     "ratc_gains",
