@@ -10,6 +10,7 @@
 
 #![warn(missing_docs)]
 
+pub mod batch;
 pub mod design;
 pub mod dynamics;
 pub mod error;

@@ -1,6 +1,7 @@
 //! The 6-DOF fixed-wing model: forces and moments, equations of motion and the RK4 step.
 
 pub mod aero;
+mod coeffs;
 pub mod gravity;
 pub mod propulsion;
 pub mod rigid_body;
@@ -11,6 +12,8 @@ use crate::error::{Error, Result};
 use crate::integrate::rk4;
 use crate::params::AircraftParams;
 use crate::state::{self, Inputs, State};
+use coeffs::Coeffs;
+use nalgebra::Matrix3;
 use nalgebra::{SVector, Vector3};
 use rigid_body::RigidBody;
 
@@ -42,6 +45,7 @@ impl ForcesMoments {
 pub struct Dynamics {
     params: AircraftParams,
     body: RigidBody,
+    coeffs: Coeffs,
     ar: f64,
     dt: f64,
 }
@@ -55,9 +59,11 @@ impl Dynamics {
         }
         let body = RigidBody::new(&params);
         let ar = params.aspect_ratio();
+        let coeffs = Coeffs::new(&params, ar);
         Ok(Dynamics {
             params,
             body,
+            coeffs,
             ar,
             dt,
         })
@@ -94,17 +100,29 @@ impl Dynamics {
     /// Total body force and moment (aerodynamics, propulsion, gravity).
     #[inline]
     pub fn forces_moments(&self, x: &State, u: &Inputs, wind_ned: &Vector3<f64>) -> ForcesMoments {
-        let p = &self.params;
-        let r_bi = state::rotation_body_to_ned(x);
+        self.forces_moments_r(x, &state::rotation_body_to_ned(x), u, wind_ned)
+    }
+
+    /// [`Dynamics::forces_moments`] with the rotation body to NED of `x` already formed.
+    #[inline]
+    fn forces_moments_r(
+        &self,
+        x: &State,
+        r_bi: &Matrix3<f64>,
+        u: &Inputs,
+        wind_ned: &Vector3<f64>,
+    ) -> ForcesMoments {
         let uvw = Vector3::new(x[state::U], x[state::V], x[state::W]);
         let air = AirData::from_body_air_velocity(uvw - r_bi.transpose() * wind_ned);
         let pqr = Vector3::new(x[state::P], x[state::Q], x[state::R]);
-        let (fa, ma) = aero::aero_forces_moments(p, self.ar, &air, &pqr, u);
-        let (thrust, torque) =
-            propulsion::thrust_torque(&p.propulsion, p.air.rho, air.va, u.delta_t);
+        // Same formulas as aero::aero_forces_moments and propulsion::thrust_torque, with
+        // the per-aircraft constants folded once (see coeffs.rs).
+        let (fa, ma) = self.coeffs.aero(&self.params, &air, &pqr, u);
+        let (thrust, torque) = self.coeffs.thrust_torque(air.va, u.delta_t);
         // The quaternion may be slightly off unit length inside an RK4 stage; gravity uses
         // the same (unnormalised) rotation as the kinematics, whose error RK4 controls.
-        let fg = gravity::gravity_body(p.mass.m, p.air.g, &r_bi);
+        let w = self.coeffs.weight();
+        let fg = Vector3::new(r_bi[(2, 0)] * w, r_bi[(2, 1)] * w, r_bi[(2, 2)] * w);
         ForcesMoments {
             force: fa + fg + Vector3::new(thrust, 0.0, 0.0),
             moment: ma + Vector3::new(-torque, 0.0, 0.0),
@@ -114,8 +132,10 @@ impl Dynamics {
     /// Time derivative of the state.
     #[inline]
     pub fn derivatives(&self, x: &State, u: &Inputs, wind_ned: &Vector3<f64>) -> State {
-        let fm = self.forces_moments(x, u, wind_ned);
-        self.body.derivatives(x, &fm.force, &fm.moment)
+        let r_bi = state::rotation_body_to_ned(x);
+        let fm = self.forces_moments_r(x, &r_bi, u, wind_ned);
+        self.body
+            .derivatives_with_rotation(x, &r_bi, &fm.force, &fm.moment)
     }
 
     /// One classical RK4 step of `dt` (forces re-evaluated at every stage, inputs and wind

@@ -35,7 +35,19 @@ impl RigidBody {
     /// everything included: aerodynamics, thrust, gravity).
     #[inline]
     pub fn derivatives(&self, x: &State, f: &Vector3<f64>, mom: &Vector3<f64>) -> State {
-        let r_bi = state::rotation_body_to_ned(x);
+        self.derivatives_with_rotation(x, &state::rotation_body_to_ned(x), f, mom)
+    }
+
+    /// [`RigidBody::derivatives`] with `r_bi`, the rotation body to NED of `x` (as given by
+    /// [`state::rotation_body_to_ned`]), already formed.
+    #[inline]
+    pub fn derivatives_with_rotation(
+        &self,
+        x: &State,
+        r_bi: &Matrix3<f64>,
+        f: &Vector3<f64>,
+        mom: &Vector3<f64>,
+    ) -> State {
         let uvw = Vector3::new(x[state::U], x[state::V], x[state::W]);
         let w = Vector3::new(x[state::P], x[state::Q], x[state::R]);
         let pos_dot = r_bi * uvw;

@@ -1,0 +1,184 @@
+//! Many aircraft stepped at once: one RK4 step of the same [`Dynamics`] for every row of a
+//! batch, in parallel with rayon.
+//!
+//! Each aircraft is stepped by [`Dynamics::step`] exactly as it would be alone, and rows
+//! never interact, so the result is bit-identical to a sequential loop whatever the number
+//! of threads or the chunking. Batches of at most [`CHUNK`] rows are stepped on the calling
+//! thread (scheduling would cost more than it saves); larger ones are split into chunks of
+//! [`CHUNK`] rows run on the current rayon pool (use `ThreadPool::install` to choose it).
+
+use crate::dynamics::Dynamics;
+use crate::state::{Inputs, State};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// Rows per rayon task: large enough to amortise scheduling (~256 x 0.3 us), small enough
+/// to balance two or more cores.
+pub const CHUNK: usize = 256;
+
+/// Step every `states[i]` by one RK4 step with `inputs[i]` and the NED wind `winds[i]`
+/// (zero wind when `winds` is `None`), in place.
+///
+/// No checks are made on the values: validate them first (as the Python binding does) or
+/// use [`Dynamics::step_checked`] row by row.
+///
+/// # Panics
+/// If `inputs` (or `winds`) does not have one entry per state.
+pub fn step_many(
+    d: &Dynamics,
+    states: &mut [State],
+    inputs: &[Inputs],
+    winds: Option<&[Vector3<f64>]>,
+) {
+    assert_eq!(inputs.len(), states.len(), "one Inputs per State");
+    if let Some(w) = winds {
+        assert_eq!(w.len(), states.len(), "one wind per State");
+    }
+    let body = |(k, xs): (usize, &mut [State])| {
+        let i0 = k * CHUNK;
+        for (j, x) in xs.iter_mut().enumerate() {
+            let i = i0 + j;
+            let w = winds.map_or_else(Vector3::zeros, |w| w[i]);
+            *x = d.step(x, &inputs[i], &w);
+        }
+    };
+    if states.len() <= CHUNK {
+        states.chunks_mut(CHUNK).enumerate().for_each(body);
+    } else {
+        states.par_chunks_mut(CHUNK).enumerate().for_each(body);
+    }
+}
+
+/// [`step_many`] on row-major flat arrays: `states` holds N rows of 13 values (the
+/// [`State`] layout), `inputs` N rows of 4 (`delta_e, delta_a, delta_r, delta_t`) and
+/// `winds` N rows of 3 (NED, m/s). This is the form numpy arrays arrive in.
+///
+/// # Panics
+/// If `states.len()` is not a multiple of 13 or the other slices do not have as many rows.
+pub fn step_many_flat(d: &Dynamics, states: &mut [f64], inputs: &[f64], winds: Option<&[f64]>) {
+    assert_eq!(states.len() % 13, 0, "states rows of 13 values");
+    let n = states.len() / 13;
+    assert_eq!(
+        inputs.len(),
+        4 * n,
+        "inputs rows of 4 values, one per state"
+    );
+    if let Some(w) = winds {
+        assert_eq!(w.len(), 3 * n, "wind rows of 3 values, one per state");
+    }
+    let body = |(k, xs): (usize, &mut [f64])| {
+        let i0 = k * CHUNK;
+        for (j, xrow) in xs.chunks_exact_mut(13).enumerate() {
+            let i = i0 + j;
+            let x = State::from_column_slice(xrow);
+            let u = Inputs::from_array([
+                inputs[4 * i],
+                inputs[4 * i + 1],
+                inputs[4 * i + 2],
+                inputs[4 * i + 3],
+            ]);
+            let w = winds.map_or_else(Vector3::zeros, |w| {
+                Vector3::new(w[3 * i], w[3 * i + 1], w[3 * i + 2])
+            });
+            xrow.copy_from_slice(d.step(&x, &u, &w).as_slice());
+        }
+    };
+    if n <= CHUNK {
+        states.chunks_mut(13 * CHUNK).enumerate().for_each(body);
+    } else {
+        states.par_chunks_mut(13 * CHUNK).enumerate().for_each(body);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::AircraftParams;
+
+    /// `n` distinct aircraft near the 25 m/s trim, with their inputs and winds.
+    fn fleet(d: &Dynamics, n: usize) -> (Vec<State>, Vec<Inputs>, Vec<Vector3<f64>>) {
+        let t = crate::trim(d, 25.0, 0.0, f64::INFINITY).unwrap();
+        let mut xs = Vec::with_capacity(n);
+        let mut us = Vec::with_capacity(n);
+        let mut ws = Vec::with_capacity(n);
+        for i in 0..n {
+            let f = i as f64;
+            let mut x = t.state;
+            x[crate::state::PN] = 10.0 * f;
+            x[crate::state::V] = 0.5 * (0.37 * f).sin();
+            x[crate::state::P] = 0.2 * (0.11 * f).cos();
+            xs.push(x);
+            let mut u = t.inputs;
+            u.delta_a += 0.02 * (0.7 * f).sin();
+            u.delta_t = (u.delta_t + 0.001 * f).min(1.0);
+            us.push(u);
+            ws.push(Vector3::new((0.3 * f).cos(), 3.0, -0.1 * f.sqrt()));
+        }
+        (xs, us, ws)
+    }
+
+    fn one_by_one(
+        d: &Dynamics,
+        xs: &[State],
+        us: &[Inputs],
+        ws: Option<&[Vector3<f64>]>,
+    ) -> Vec<State> {
+        (0..xs.len())
+            .map(|i| d.step(&xs[i], &us[i], &ws.map_or_else(Vector3::zeros, |w| w[i])))
+            .collect()
+    }
+
+    fn pool(threads: usize) -> rayon::ThreadPool {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+    }
+
+    #[test]
+    fn bit_identical_to_stepping_one_by_one_for_any_thread_count() {
+        let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
+        // Below, at and above one chunk, and a ragged last chunk.
+        for n in [0, 1, 7, CHUNK, CHUNK + 1, 3 * CHUNK + 17] {
+            let (xs, us, ws) = fleet(&d, n);
+            for winds in [None, Some(ws.as_slice())] {
+                let expect = one_by_one(&d, &xs, &us, winds);
+                for threads in [1, 2, 3] {
+                    let mut got = xs.clone();
+                    pool(threads).install(|| step_many(&d, &mut got, &us, winds));
+                    // Exact equality of the bits, not a tolerance.
+                    let same = got.iter().zip(&expect).all(|(a, b)| {
+                        a.iter()
+                            .zip(b.iter())
+                            .all(|(p, q)| p.to_bits() == q.to_bits())
+                    });
+                    assert!(
+                        same,
+                        "n = {n}, threads = {threads}, wind = {}",
+                        winds.is_some()
+                    );
+
+                    let mut flat: Vec<f64> = xs.iter().flat_map(|x| x.iter().copied()).collect();
+                    let uf: Vec<f64> = us.iter().flat_map(|u| u.to_array()).collect();
+                    let wf: Vec<f64> = ws.iter().flat_map(|w| w.iter().copied()).collect();
+                    let wf = winds.map(|_| wf.as_slice());
+                    pool(threads).install(|| step_many_flat(&d, &mut flat, &uf, wf));
+                    let want: Vec<u64> = expect
+                        .iter()
+                        .flat_map(|x| x.iter().map(|v| v.to_bits()))
+                        .collect();
+                    let got: Vec<u64> = flat.iter().map(|v| v.to_bits()).collect();
+                    assert_eq!(got, want, "flat: n = {n}, threads = {threads}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "one Inputs per State")]
+    fn mismatched_lengths_panic() {
+        let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
+        let (mut xs, us, _) = fleet(&d, 3);
+        step_many(&d, &mut xs, &us[..2], None);
+    }
+}
