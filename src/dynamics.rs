@@ -3,15 +3,12 @@
 use crate::aircraft::PyAircraft;
 use crate::convert::{inputs_arg, matrix_rows, state_arg, to_py1, wind_arg};
 use crate::errors::BindResult;
-use nalgebra::Vector3;
 use numpy::{
     AllowTypeChange, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods, PyReadwriteArray2,
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use rayon::prelude::*;
 use wingslevel::Dynamics;
-use wingslevel::state::{Inputs, State};
 
 /// The 6-DOF aircraft model with a fixed RK4 step.
 #[pyclass(name = "Dynamics", module = "wingslevel._core", frozen, from_py_object)]
@@ -20,34 +17,10 @@ pub struct PyDynamics {
     pub inner: Dynamics,
 }
 
-/// Rows per rayon task: large enough to amortise scheduling, small enough to balance.
-const CHUNK: usize = 256;
-
+/// Rows of `(N, 13)` states stepped with the core's batched stepper (rayon over chunks of
+/// [`wingslevel::batch::CHUNK`] rows; bit-identical to stepping row by row).
 fn step_rows(d: &Dynamics, states: &mut [f64], inputs: &[f64], wind: Option<&[f64]>) {
-    let body = |(k, xs): (usize, &mut [f64])| {
-        let row0 = k * CHUNK;
-        for (j, xrow) in xs.chunks_exact_mut(13).enumerate() {
-            let i = row0 + j;
-            let x = State::from_column_slice(xrow);
-            let u = Inputs::from_array([
-                inputs[4 * i],
-                inputs[4 * i + 1],
-                inputs[4 * i + 2],
-                inputs[4 * i + 3],
-            ]);
-            let w = match wind {
-                Some(w) => Vector3::new(w[3 * i], w[3 * i + 1], w[3 * i + 2]),
-                None => Vector3::zeros(),
-            };
-            let next = d.step(&x, &u, &w);
-            xrow.copy_from_slice(next.as_slice());
-        }
-    };
-    if states.len() / 13 <= CHUNK {
-        states.chunks_mut(13 * CHUNK).enumerate().for_each(body);
-    } else {
-        states.par_chunks_mut(13 * CHUNK).enumerate().for_each(body);
-    }
+    wingslevel::batch::step_many_flat(d, states, inputs, wind);
 }
 
 fn check_rows(states: &[f64], inputs: &[f64]) -> PyResult<()> {
