@@ -1,0 +1,69 @@
+//! Criterion benchmark of batched open-loop steps: N aircraft near the 25 m/s trim stepped
+//! once by `wingslevel::batch::step_many` (rayon over chunks of 256), N = 1 .. 65,536.
+//! Throughput is in aircraft-steps per second.
+
+use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use std::time::Duration;
+use wingslevel::batch::step_many;
+use wingslevel::state::{self, State};
+use wingslevel::{AircraftParams, Dynamics, Inputs};
+
+fn fleet(d: &Dynamics, n: usize) -> (Vec<State>, Vec<Inputs>, Vec<nalgebra::Vector3<f64>>) {
+    let t = wingslevel::trim(d, 25.0, 0.0, f64::INFINITY).unwrap();
+    let xs = (0..n)
+        .map(|i| {
+            let mut x = t.state;
+            x[state::PN] = i as f64;
+            x[state::V] = 0.1 * ((i % 17) as f64 - 8.0);
+            x
+        })
+        .collect();
+    let us = vec![t.inputs; n];
+    let ws = vec![nalgebra::Vector3::new(0.0, 3.0, 0.0); n];
+    (xs, us, ws)
+}
+
+fn bench_batch(c: &mut Criterion) {
+    let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
+    let mut g = c.benchmark_group("batch");
+    for n in [1usize, 16, 256, 4096, 65536] {
+        let (xs, us, ws) = fleet(&d, n);
+        g.throughput(Throughput::Elements(n as u64));
+        // In place on the same buffer: the fleet keeps flying, step after step, as in a
+        // simulation loop (no allocation or copy in the timed region).
+        let mut buf = xs.clone();
+        g.bench_with_input(BenchmarkId::new("step_many", n), &n, |b, _| {
+            b.iter(|| step_many(&d, &mut buf, &us, None))
+        });
+        let mut buf = xs.clone();
+        g.bench_with_input(BenchmarkId::new("step_many_wind", n), &n, |b, _| {
+            b.iter(|| step_many(&d, &mut buf, &us, Some(&ws)))
+        });
+        if n == 4096 {
+            // The same from a fresh copy each time, to show the state is not degenerate.
+            g.bench_with_input(BenchmarkId::new("step_many_fresh", n), &n, |b, _| {
+                b.iter_batched_ref(
+                    || xs.clone(),
+                    |s| step_many(&d, s, &us, None),
+                    BatchSize::LargeInput,
+                )
+            });
+        }
+    }
+    g.finish();
+}
+
+fn config() -> Criterion {
+    // The benchmark machine has 2 cores shared with other work: short, modest runs.
+    Criterion::default()
+        .sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3))
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = bench_batch
+}
+criterion_main!(benches);
