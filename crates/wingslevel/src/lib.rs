@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod autopilot;
+pub mod batch;
 pub mod design;
 pub mod dynamics;
 pub mod error;
