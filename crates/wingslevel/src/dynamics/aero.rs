@@ -71,10 +71,91 @@ pub fn c_drag(p: &AircraftParams, ar: f64, alpha: f64) -> f64 {
     p.drag.c_d_p + lin * lin / (std::f64::consts::PI * p.air.e * ar)
 }
 
-/// Aerodynamic force and moment in body axes (no thrust, no gravity).
-///
-/// `ar` is the aspect ratio, `pqr` the body rates. Rate terms are written as
-/// `q_bar S * (b / 2Va) * p = 0.25 rho Va S b p`, which stays finite as Va -> 0.
+/// The aerodynamic model of one aircraft with its constant sub-products folded once, so
+/// the RK4 stages do not recompute them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AeroModel {
+    /// `rho S / 2`: `q_bar S = half_rho_s Va^2`.
+    half_rho_s: f64,
+    /// `rho S / 4`: `q_bar S / (2 Va) = quarter_rho_s Va`.
+    quarter_rho_s: f64,
+    /// `1 / (pi e AR)`.
+    inv_pi_e_ar: f64,
+}
+
+impl AeroModel {
+    /// Fold the constants of `p` (aspect ratio `ar`).
+    pub fn new(p: &AircraftParams, ar: f64) -> Self {
+        let rho = p.air.rho;
+        AeroModel {
+            half_rho_s: 0.5 * rho * p.geometry.s,
+            quarter_rho_s: 0.25 * rho * p.geometry.s,
+            inv_pi_e_ar: 1.0 / (std::f64::consts::PI * p.air.e * ar),
+        }
+    }
+
+    /// Aerodynamic force and moment in body axes (no thrust, no gravity).
+    ///
+    /// Rate terms are written as `q_bar S * (b / 2Va) * p = 0.25 rho Va S b p`, which stays
+    /// finite as Va -> 0.
+    #[inline]
+    pub fn forces_moments(
+        &self,
+        p: &AircraftParams,
+        air: &AirData,
+        pqr: &Vector3<f64>,
+        u: &Inputs,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let (b, c) = (p.geometry.b, p.geometry.c);
+        let va = air.va;
+        let qs = self.half_rho_s * va * va; // q_bar S
+        let rs = self.quarter_rho_s * va; // q_bar S / (2 Va)
+        let (alpha, beta) = (air.alpha, air.beta);
+        let (pr, qr, rr) = (pqr.x, pqr.y, pqr.z);
+        let (sa, ca) = alpha.sin_cos();
+
+        let sigma = stall_sigma(p, alpha);
+        let lin = p.lift.c_l_0 + p.lift.c_l_alpha * alpha;
+        let c_l = (1.0 - sigma) * lin + sigma * 2.0 * alpha.signum() * sa * sa * ca;
+        let c_d = p.drag.c_d_p + lin * lin * self.inv_pi_e_ar;
+
+        let lift = qs * (c_l + p.lift.c_l_delta_e * u.delta_e) + rs * c * p.lift.c_l_q * qr;
+        let drag = qs * (c_d + p.drag.c_d_delta_e * u.delta_e) + rs * c * p.drag.c_d_q * qr;
+        let fx = -ca * drag + sa * lift;
+        let fz = -sa * drag - ca * lift;
+
+        let sf = &p.side_force;
+        let fy = qs
+            * (sf.c_y_0
+                + sf.c_y_beta * beta
+                + sf.c_y_delta_a * u.delta_a
+                + sf.c_y_delta_r * u.delta_r)
+            + rs * b * (sf.c_y_p * pr + sf.c_y_r * rr);
+        let rl = &p.roll;
+        let l = qs
+            * b
+            * (rl.c_ell_0
+                + rl.c_ell_beta * beta
+                + rl.c_ell_delta_a * u.delta_a
+                + rl.c_ell_delta_r * u.delta_r)
+            + rs * b * b * (rl.c_ell_p * pr + rl.c_ell_r * rr);
+        let pm = &p.pitch;
+        let m = qs * c * (pm.c_m_0 + pm.c_m_alpha * alpha + pm.c_m_delta_e * u.delta_e)
+            + rs * c * c * pm.c_m_q * qr;
+        let yw = &p.yaw;
+        let n = qs
+            * b
+            * (yw.c_n_0
+                + yw.c_n_beta * beta
+                + yw.c_n_delta_a * u.delta_a
+                + yw.c_n_delta_r * u.delta_r)
+            + rs * b * b * (yw.c_n_p * pr + yw.c_n_r * rr);
+        (Vector3::new(fx, fy, fz), Vector3::new(l, m, n))
+    }
+}
+
+/// Aerodynamic force and moment in body axes for a one-off evaluation
+/// (`AeroModel::new(p, ar).forces_moments(..)`).
 #[inline]
 pub fn aero_forces_moments(
     p: &AircraftParams,
@@ -83,45 +164,5 @@ pub fn aero_forces_moments(
     pqr: &Vector3<f64>,
     u: &Inputs,
 ) -> (Vector3<f64>, Vector3<f64>) {
-    let rho = p.air.rho;
-    let s = p.geometry.s;
-    let b = p.geometry.b;
-    let c = p.geometry.c;
-    let va = air.va;
-    let qs = 0.5 * rho * va * va * s; // q_bar S
-    let rs = 0.25 * rho * va * s; // q_bar S / (2 Va)
-    let (alpha, beta) = (air.alpha, air.beta);
-    let (pr, qr, rr) = (pqr.x, pqr.y, pqr.z);
-
-    let lift =
-        qs * (c_lift(p, alpha) + p.lift.c_l_delta_e * u.delta_e) + rs * c * p.lift.c_l_q * qr;
-    let drag =
-        qs * (c_drag(p, ar, alpha) + p.drag.c_d_delta_e * u.delta_e) + rs * c * p.drag.c_d_q * qr;
-    let (sa, ca) = alpha.sin_cos();
-    let fx = -ca * drag + sa * lift;
-    let fz = -sa * drag - ca * lift;
-
-    let sf = &p.side_force;
-    let fy = qs
-        * (sf.c_y_0 + sf.c_y_beta * beta + sf.c_y_delta_a * u.delta_a + sf.c_y_delta_r * u.delta_r)
-        + rs * b * (sf.c_y_p * pr + sf.c_y_r * rr);
-
-    let rl = &p.roll;
-    let l = qs
-        * b
-        * (rl.c_ell_0
-            + rl.c_ell_beta * beta
-            + rl.c_ell_delta_a * u.delta_a
-            + rl.c_ell_delta_r * u.delta_r)
-        + rs * b * b * (rl.c_ell_p * pr + rl.c_ell_r * rr);
-    let pm = &p.pitch;
-    let m = qs * c * (pm.c_m_0 + pm.c_m_alpha * alpha + pm.c_m_delta_e * u.delta_e)
-        + rs * c * c * pm.c_m_q * qr;
-    let yw = &p.yaw;
-    let n = qs
-        * b
-        * (yw.c_n_0 + yw.c_n_beta * beta + yw.c_n_delta_a * u.delta_a + yw.c_n_delta_r * u.delta_r)
-        + rs * b * b * (yw.c_n_p * pr + yw.c_n_r * rr);
-
-    (Vector3::new(fx, fy, fz), Vector3::new(l, m, n))
+    AeroModel::new(p, ar).forces_moments(p, air, pqr, u)
 }

@@ -1,7 +1,6 @@
 //! The 6-DOF fixed-wing model: forces and moments, equations of motion and the RK4 step.
 
 pub mod aero;
-mod coeffs;
 pub mod gravity;
 pub mod propulsion;
 pub mod rigid_body;
@@ -12,7 +11,6 @@ use crate::error::{Error, Result};
 use crate::integrate::rk4;
 use crate::params::AircraftParams;
 use crate::state::{self, Inputs, State};
-use coeffs::Coeffs;
 use nalgebra::Matrix3;
 use nalgebra::{SVector, Vector3};
 use rigid_body::RigidBody;
@@ -45,7 +43,9 @@ impl ForcesMoments {
 pub struct Dynamics {
     params: AircraftParams,
     body: RigidBody,
-    coeffs: Coeffs,
+    aero: aero::AeroModel,
+    prop: propulsion::PropulsionModel,
+    weight: f64,
     ar: f64,
     dt: f64,
 }
@@ -59,11 +59,15 @@ impl Dynamics {
         }
         let body = RigidBody::new(&params);
         let ar = params.aspect_ratio();
-        let coeffs = Coeffs::new(&params, ar);
+        let aero = aero::AeroModel::new(&params, ar);
+        let prop = propulsion::PropulsionModel::new(&params.propulsion, params.air.rho);
+        let weight = params.mass.m * params.air.g;
         Ok(Dynamics {
             params,
             body,
-            coeffs,
+            aero,
+            prop,
+            weight,
             ar,
             dt,
         })
@@ -115,13 +119,11 @@ impl Dynamics {
         let uvw = Vector3::new(x[state::U], x[state::V], x[state::W]);
         let air = AirData::from_body_air_velocity(uvw - r_bi.transpose() * wind_ned);
         let pqr = Vector3::new(x[state::P], x[state::Q], x[state::R]);
-        // Same formulas as aero::aero_forces_moments and propulsion::thrust_torque, with
-        // the per-aircraft constants folded once (see coeffs.rs).
-        let (fa, ma) = self.coeffs.aero(&self.params, &air, &pqr, u);
-        let (thrust, torque) = self.coeffs.thrust_torque(air.va, u.delta_t);
+        let (fa, ma) = self.aero.forces_moments(&self.params, &air, &pqr, u);
+        let (thrust, torque) = self.prop.thrust_torque(air.va, u.delta_t);
         // The quaternion may be slightly off unit length inside an RK4 stage; gravity uses
         // the same (unnormalised) rotation as the kinematics, whose error RK4 controls.
-        let w = self.coeffs.weight();
+        let w = self.weight;
         let fg = Vector3::new(r_bi[(2, 0)] * w, r_bi[(2, 1)] * w, r_bi[(2, 2)] * w);
         ForcesMoments {
             force: fa + fg + Vector3::new(thrust, 0.0, 0.0),

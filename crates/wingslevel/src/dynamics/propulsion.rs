@@ -1,59 +1,145 @@
 //! Propulsion: the book's motor/propeller model (2nd edition) and the simple model of the
 //! 1st edition. Thrust acts along body x; propeller torque enters the rolling moment as -Q.
+//!
+//! Motor model: the propeller speed Omega is the positive root of the torque balance
+//! `a Omega^2 + b Omega + c = 0` (aircraft.md), and `C_T(J)`, `C_Q(J)` with
+//! `J = 2 pi Va / (Omega D)` are multiplied out so that Omega -> 0 stays finite.
 
 use crate::params::Propulsion;
 use std::f64::consts::PI;
 
-/// Thrust (N) and propeller torque (N m) at airspeed `va` (m/s) and throttle `delta_t`.
-#[inline]
-pub fn thrust_torque(prop: &Propulsion, rho: f64, va: f64, delta_t: f64) -> (f64, f64) {
-    match *prop {
-        Propulsion::Motor {
-            d_prop,
-            c_t0,
-            c_t1,
-            c_t2,
-            c_q0,
-            c_q1,
-            c_q2,
-            kv: _,
-            kq,
-            r_motor,
-            i0,
-            v_max,
-        } => {
-            let v_in = v_max * delta_t;
-            let d2 = d_prop * d_prop;
-            let d3 = d2 * d_prop;
-            let d4 = d3 * d_prop;
-            let d5 = d4 * d_prop;
-            // Torque balance of motor and propeller: a Omega^2 + b Omega + c = 0.
-            let a = rho * d5 * c_q0 / (4.0 * PI * PI);
-            let b = rho * d4 * c_q1 * va / (2.0 * PI) + kq * kq / r_motor;
-            let c = rho * d3 * c_q2 * va * va - kq * v_in / r_motor + kq * i0;
-            let disc = (b * b - 4.0 * a * c).max(0.0);
-            let omega = (-b + disc.sqrt()) / (2.0 * a);
-            // C_T(J) and C_Q(J) with J = 2 pi Va / (Omega D), multiplied out so that
-            // Omega -> 0 stays finite.
-            let thrust = rho * d4 * c_t0 * omega * omega / (4.0 * PI * PI)
-                + rho * d3 * c_t1 * va * omega / (2.0 * PI)
-                + rho * d2 * c_t2 * va * va;
-            let torque = rho * d5 * c_q0 * omega * omega / (4.0 * PI * PI)
-                + rho * d4 * c_q1 * va * omega / (2.0 * PI)
-                + rho * d3 * c_q2 * va * va;
-            (thrust, torque)
-        }
-        Propulsion::Simple {
-            s_prop,
-            c_prop,
-            k_motor,
-            k_tp,
-            k_omega,
-        } => {
-            let vm = k_motor * delta_t;
-            let thrust = 0.5 * rho * s_prop * c_prop * (vm * vm - va * va);
-            let w = k_omega * delta_t;
-            (thrust, k_tp * w * w)
+/// Constants of the propulsion models.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum PropCoeffs {
+    /// Motor/propeller: `a W^2 + (b1 Va + b0) W + (c2 Va^2 - cv dt + c0) = 0`, then thrust
+    /// `t2 W^2 + t1 Va W + t0 Va^2` and torque `a W^2 + q1 Va W + q0 Va^2`.
+    Motor {
+        a: f64,
+        four_a: f64,
+        inv_two_a: f64,
+        b1: f64,
+        b0: f64,
+        c2: f64,
+        cv: f64,
+        c0: f64,
+        t2: f64,
+        t1: f64,
+        t0: f64,
+        q1: f64,
+        q0: f64,
+    },
+    /// First-edition model: thrust `k ((km dt)^2 - Va^2)`, torque `k_tp (k_omega dt)^2`.
+    Simple {
+        k: f64,
+        k_motor: f64,
+        k_tp: f64,
+        k_omega: f64,
+    },
+}
+
+/// A propulsion model with its constants folded once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PropulsionModel(PropCoeffs);
+
+impl PropulsionModel {
+    /// Fold the constants of `prop` at air density `rho`.
+    pub fn new(prop: &Propulsion, rho: f64) -> Self {
+        let k = match *prop {
+            Propulsion::Motor {
+                d_prop,
+                c_t0,
+                c_t1,
+                c_t2,
+                c_q0,
+                c_q1,
+                c_q2,
+                kv: _,
+                kq,
+                r_motor,
+                i0,
+                v_max,
+            } => {
+                let d2 = d_prop * d_prop;
+                let d3 = d2 * d_prop;
+                let d4 = d3 * d_prop;
+                let d5 = d4 * d_prop;
+                let a = rho * d5 * c_q0 / (4.0 * PI * PI);
+                PropCoeffs::Motor {
+                    a,
+                    four_a: 4.0 * a,
+                    inv_two_a: 1.0 / (2.0 * a),
+                    b1: rho * d4 * c_q1 / (2.0 * PI),
+                    b0: kq * kq / r_motor,
+                    c2: rho * d3 * c_q2,
+                    cv: kq * v_max / r_motor,
+                    c0: kq * i0,
+                    t2: rho * d4 * c_t0 / (4.0 * PI * PI),
+                    t1: rho * d3 * c_t1 / (2.0 * PI),
+                    t0: rho * d2 * c_t2,
+                    q1: rho * d4 * c_q1 / (2.0 * PI),
+                    q0: rho * d3 * c_q2,
+                }
+            }
+            Propulsion::Simple {
+                s_prop,
+                c_prop,
+                k_motor,
+                k_tp,
+                k_omega,
+            } => PropCoeffs::Simple {
+                k: 0.5 * rho * s_prop * c_prop,
+                k_motor,
+                k_tp,
+                k_omega,
+            },
+        };
+        PropulsionModel(k)
+    }
+
+    /// Thrust (N) and propeller torque (N m) at airspeed `va` (m/s) and throttle `delta_t`.
+    #[inline]
+    pub fn thrust_torque(&self, va: f64, delta_t: f64) -> (f64, f64) {
+        match self.0 {
+            PropCoeffs::Motor {
+                a,
+                four_a,
+                inv_two_a,
+                b1,
+                b0,
+                c2,
+                cv,
+                c0,
+                t2,
+                t1,
+                t0,
+                q1,
+                q0,
+            } => {
+                let b = b1 * va + b0;
+                let c = c2 * va * va - cv * delta_t + c0;
+                let disc = (b * b - four_a * c).max(0.0);
+                let omega = (-b + disc.sqrt()) * inv_two_a;
+                let thrust = t2 * omega * omega + t1 * va * omega + t0 * va * va;
+                let torque = a * omega * omega + q1 * va * omega + q0 * va * va;
+                (thrust, torque)
+            }
+            PropCoeffs::Simple {
+                k,
+                k_motor,
+                k_tp,
+                k_omega,
+            } => {
+                let vm = k_motor * delta_t;
+                let w = k_omega * delta_t;
+                (k * (vm * vm - va * va), k_tp * w * w)
+            }
         }
     }
+}
+
+/// Thrust (N) and propeller torque (N m) for a one-off evaluation
+/// (`PropulsionModel::new(prop, rho).thrust_torque(va, delta_t)`).
+#[inline]
+pub fn thrust_torque(prop: &Propulsion, rho: f64, va: f64, delta_t: f64) -> (f64, f64) {
+    PropulsionModel::new(prop, rho).thrust_torque(va, delta_t)
 }
