@@ -320,51 +320,14 @@ pub struct PyAutopilotSpec {
     pub name: String,
 }
 
-fn gains_from_dict(d: &Bound<'_, PyDict>, base: Gains) -> PyResult<Gains> {
-    let mut v = serde_like(&base);
+fn gains_from_dict(d: &Bound<'_, PyDict>) -> PyResult<Gains> {
+    let mut g = Gains::default();
     for (k, val) in d.iter() {
         let key: String = k.extract()?;
-        let x: f64 = val.extract()?;
-        match v.iter_mut().find(|(n, _)| *n == key) {
-            Some(slot) => slot.1 = x,
-            None => {
-                return Err(PyValueError::new_err(format!(
-                    "unknown gain {key:?}; known gains: {}",
-                    base.named()
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )));
-            }
-        }
+        g.set(&key, val.extract()?).map_err(BindError)?;
     }
-    let get = |n: &str| v.iter().find(|(k, _)| *k == n).map(|x| x.1).unwrap_or(0.0);
-    let g = Gains {
-        roll_kp: get("roll_kp"),
-        roll_kd: get("roll_kd"),
-        roll_ki: get("roll_ki"),
-        course_kp: get("course_kp"),
-        course_ki: get("course_ki"),
-        heading_kp: get("heading_kp"),
-        heading_kd: get("heading_kd"),
-        sideslip_kp: get("sideslip_kp"),
-        sideslip_ki: get("sideslip_ki"),
-        yaw_damper_kr: get("yaw_damper_kr"),
-        yaw_damper_pole: get("yaw_damper_pole"),
-        pitch_kp: get("pitch_kp"),
-        pitch_kd: get("pitch_kd"),
-        altitude_kp: get("altitude_kp"),
-        altitude_ki: get("altitude_ki"),
-        airspeed_kp: get("airspeed_kp"),
-        airspeed_ki: get("airspeed_ki"),
-    };
     g.validate().map_err(BindError)?;
     Ok(g)
-}
-
-fn serde_like(g: &Gains) -> Vec<(&'static str, f64)> {
-    g.named().to_vec()
 }
 
 /// Build an autopilot specification (see `wingslevel.autopilots` for the documented API).
@@ -426,33 +389,8 @@ pub fn autopilot_spec(
     if !roll_ki.is_finite() {
         return Err(PyValueError::new_err("`roll_ki` must be finite"));
     }
-    // Explicit gains are merged over a zero set: every loop the user leaves out is zero,
-    // except that a dict may be partial on top of the synthesised set (see autopilots.py).
-    let gains = match gains {
-        Some(d) => {
-            let zero = Gains {
-                roll_kp: 0.0,
-                roll_kd: 0.0,
-                roll_ki: 0.0,
-                course_kp: 0.0,
-                course_ki: 0.0,
-                heading_kp: 0.0,
-                heading_kd: 0.0,
-                sideslip_kp: 0.0,
-                sideslip_ki: 0.0,
-                yaw_damper_kr: 0.0,
-                yaw_damper_pole: 0.0,
-                pitch_kp: 0.0,
-                pitch_kd: 0.0,
-                altitude_kp: 0.0,
-                altitude_ki: 0.0,
-                airspeed_kp: 0.0,
-                airspeed_ki: 0.0,
-            };
-            Some(gains_from_dict(&d, zero)?)
-        }
-        None => None,
-    };
+    // Explicit gains: every loop the user leaves out is zero.
+    let gains = gains.map(|d| gains_from_dict(&d)).transpose()?;
     let default_name = if kappa == 0.0 {
         "AOTC".to_string()
     } else if kappa == 1.0 {

@@ -85,3 +85,12 @@ pub fn matrix_rows(
 pub fn to_py1<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, v)
 }
+
+/// The `(state, inputs, wind_ned)` triple of the single-aircraft calls, checked.
+pub fn step_args(
+    state: &PyArrayLike1<'_, f64, AllowTypeChange>,
+    inputs: &PyArrayLike1<'_, f64, AllowTypeChange>,
+    wind_ned: Option<&PyArrayLike1<'_, f64, AllowTypeChange>>,
+) -> PyResult<(State, Inputs, Vector3<f64>)> {
+    Ok((state_arg(state)?, inputs_arg(inputs)?, wind_arg(wind_ned)?))
+}

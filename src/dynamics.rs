@@ -1,7 +1,7 @@
 //! `wingslevel.Dynamics`: the open-loop 6-DOF model, single and batched steps.
 
 use crate::aircraft::PyAircraft;
-use crate::convert::{inputs_arg, matrix_rows, state_arg, to_py1, wind_arg};
+use crate::convert::{matrix_rows, state_arg, step_args, to_py1, wind_arg};
 use crate::errors::BindResult;
 use numpy::{
     AllowTypeChange, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods, PyReadwriteArray2,
@@ -77,9 +77,7 @@ impl PyDynamics {
         inputs: PyArrayLike1<'py, f64, AllowTypeChange>,
         wind_ned: Option<PyArrayLike1<'py, f64, AllowTypeChange>>,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-        let x = state_arg(&state)?;
-        let u = inputs_arg(&inputs)?;
-        let w = wind_arg(wind_ned.as_ref())?;
+        let (x, u, w) = step_args(&state, &inputs, wind_ned.as_ref())?;
         Ok(to_py1(
             py,
             &self.inner.forces_moments(&x, &u, &w).to_array(),
@@ -95,9 +93,7 @@ impl PyDynamics {
         inputs: PyArrayLike1<'py, f64, AllowTypeChange>,
         wind_ned: Option<PyArrayLike1<'py, f64, AllowTypeChange>>,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-        let x = state_arg(&state)?;
-        let u = inputs_arg(&inputs)?;
-        let w = wind_arg(wind_ned.as_ref())?;
+        let (x, u, w) = step_args(&state, &inputs, wind_ned.as_ref())?;
         Ok(to_py1(py, self.inner.derivatives(&x, &u, &w).as_slice()))
     }
 
@@ -123,9 +119,7 @@ impl PyDynamics {
         inputs: PyArrayLike1<'py, f64, AllowTypeChange>,
         wind_ned: Option<PyArrayLike1<'py, f64, AllowTypeChange>>,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-        let x = state_arg(&state)?;
-        let u = inputs_arg(&inputs)?;
-        let w = wind_arg(wind_ned.as_ref())?;
+        let (x, u, w) = step_args(&state, &inputs, wind_ned.as_ref())?;
         let next = self
             .inner
             .step_checked(&x, &u, &w)

@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 
 /// Every gain of the lateral and longitudinal loops. Signs follow the plant coefficients
 /// (for the Aerosonde the RATC heading gains are negative because `a_psi2 < 0`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// `Gains::default()` is all zero: a starting point for user-supplied gain sets.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Gains {
     /// Roll PD proportional gain (aileron per rad of bank error).
@@ -92,6 +93,48 @@ impl Gains {
             ("airspeed_kp", self.airspeed_kp),
             ("airspeed_ki", self.airspeed_ki),
         ]
+    }
+
+    /// Every gain as (name, mutable reference), in declaration order.
+    fn named_mut(&mut self) -> [(&'static str, &mut f64); 17] {
+        [
+            ("roll_kp", &mut self.roll_kp),
+            ("roll_kd", &mut self.roll_kd),
+            ("roll_ki", &mut self.roll_ki),
+            ("course_kp", &mut self.course_kp),
+            ("course_ki", &mut self.course_ki),
+            ("heading_kp", &mut self.heading_kp),
+            ("heading_kd", &mut self.heading_kd),
+            ("sideslip_kp", &mut self.sideslip_kp),
+            ("sideslip_ki", &mut self.sideslip_ki),
+            ("yaw_damper_kr", &mut self.yaw_damper_kr),
+            ("yaw_damper_pole", &mut self.yaw_damper_pole),
+            ("pitch_kp", &mut self.pitch_kp),
+            ("pitch_kd", &mut self.pitch_kd),
+            ("altitude_kp", &mut self.altitude_kp),
+            ("altitude_ki", &mut self.altitude_ki),
+            ("airspeed_kp", &mut self.airspeed_kp),
+            ("airspeed_ki", &mut self.airspeed_ki),
+        ]
+    }
+
+    /// Set one gain by name; an unknown name is an [`Error::Argument`] listing the known ones.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<()> {
+        let known: Vec<&str> = self.named().iter().map(|(n, _)| *n).collect();
+        match self.named_mut().into_iter().find(|(n, _)| *n == name) {
+            Some((_, slot)) => {
+                *slot = value;
+                Ok(())
+            }
+            None => Err(Error::argument(
+                "gains",
+                name,
+                &format!(
+                    "a known gain name (unknown gain); known gains: {}",
+                    known.join(", ")
+                ),
+            )),
+        }
     }
 
     /// Refuse non-finite gains and a negative washout pole.
