@@ -223,3 +223,88 @@ pub fn roll_gains(a_phi1: f64, a_phi2: f64, omega_n: f64, zeta: f64) -> BindResu
     let g = design::roll_gains(a_phi1, a_phi2, design::LoopSpec::new(omega_n, zeta)?)?;
     Ok((g.kp, g.kd))
 }
+
+fn loop_dict<'py>(
+    py: Python<'py>,
+    gains: &[(&str, f64)],
+    spec: design::LoopSpec,
+    poles: [num_complex::Complex64; 2],
+) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    let d = pyo3::types::PyDict::new(py);
+    let g = pyo3::types::PyDict::new(py);
+    for (k, v) in gains {
+        g.set_item(*k, *v)?;
+    }
+    d.set_item("gains", g)?;
+    d.set_item("omega_n", spec.omega_n)?;
+    d.set_item("zeta", spec.zeta)?;
+    d.set_item("poles", PyArray1::from_vec(py, poles.to_vec()))?;
+    Ok(d)
+}
+
+/// Synthesise every loop of `autopilot` (default targets when omitted) for `aircraft`
+/// trimmed straight and level at `va`: a dict `{loop: {"gains", "omega_n", "zeta",
+/// "poles"}}` with the designed closed-loop poles of each loop, plus `"k_theta_dc"`.
+#[pyfunction]
+#[pyo3(signature = (aircraft, va = 25.0, autopilot = None))]
+pub fn synthesize<'py>(
+    py: Python<'py>,
+    aircraft: &PyAircraft,
+    va: f64,
+    autopilot: Option<&crate::closedloop::PyAutopilotSpec>,
+) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    let map = |e| PyErr::from(crate::errors::BindError(e));
+    let d = Dynamics::new(aircraft.inner.clone(), 0.01).map_err(map)?;
+    let t = wingslevel::trim(&d, va, 0.0, f64::INFINITY).map_err(map)?;
+    let lin = LinearModel::new(&d, &t);
+    let spec = autopilot.map(|a| a.spec).unwrap_or_default();
+    let gs = design::synthesize(&lin, &spec, d.params().air.g).map_err(map)?;
+    let out = pyo3::types::PyDict::new(py);
+    let pd = |g: design::PdGains| [("kp", g.kp), ("kd", g.kd)];
+    let pi = |g: design::PiGains| [("kp", g.kp), ("ki", g.ki)];
+    out.set_item(
+        "roll",
+        loop_dict(py, &pd(gs.roll.gains), gs.roll.spec, gs.roll.poles)?,
+    )?;
+    out.set_item(
+        "course",
+        loop_dict(py, &pi(gs.course.gains), gs.course.spec, gs.course.poles)?,
+    )?;
+    out.set_item(
+        "heading",
+        loop_dict(py, &pd(gs.heading.gains), gs.heading.spec, gs.heading.poles)?,
+    )?;
+    out.set_item(
+        "sideslip",
+        loop_dict(
+            py,
+            &pi(gs.sideslip.gains),
+            gs.sideslip.spec,
+            gs.sideslip.poles,
+        )?,
+    )?;
+    out.set_item(
+        "pitch",
+        loop_dict(py, &pd(gs.pitch.gains), gs.pitch.spec, gs.pitch.poles)?,
+    )?;
+    out.set_item(
+        "altitude",
+        loop_dict(
+            py,
+            &pi(gs.altitude.gains),
+            gs.altitude.spec,
+            gs.altitude.poles,
+        )?,
+    )?;
+    out.set_item(
+        "airspeed",
+        loop_dict(
+            py,
+            &pi(gs.airspeed.gains),
+            gs.airspeed.spec,
+            gs.airspeed.poles,
+        )?,
+    )?;
+    out.set_item("k_theta_dc", gs.k_theta_dc)?;
+    Ok(out)
+}

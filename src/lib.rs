@@ -22,6 +22,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analysis::linear_model, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::ratc_gains, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::roll_gains, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::synthesize, m)?)?;
     m.add_class::<closedloop::PyPlan>()?;
     m.add_class::<closedloop::PyWind>()?;
     m.add_class::<closedloop::PyAutopilotSpec>()?;

@@ -22,6 +22,7 @@ from wingslevel._core import (
     linear_model,
     ratc_gains,
     roll_gains,
+    synthesize,
     trim,
 )
 from wingslevel.errors import (
@@ -58,5 +59,6 @@ __all__ = [
     "ratc_gains",
     "roll_gains",
     "run_batch",
+    "synthesize",
     "trim",
 ]

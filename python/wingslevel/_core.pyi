@@ -24,6 +24,7 @@ __all__ = [
     "ratc_gains",
     "roll_gains",
     "run_batch",
+    "synthesize",
     "trim",
 ]
 
@@ -290,3 +291,6 @@ class Simulator:
 def run_batch(
     simulators: list[Simulator], duration: float, until_plan_end: bool = True, record_every: int = 1
 ) -> list[dict[str, Any]]: ...
+def synthesize(
+    aircraft: Aircraft, va: float = 25.0, autopilot: AutopilotSpec | None = None
+) -> dict[str, Any]: ...
