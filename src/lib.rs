@@ -7,6 +7,7 @@ mod closedloop;
 mod convert;
 mod dynamics;
 mod errors;
+mod imaging;
 
 use pyo3::prelude::*;
 
@@ -23,6 +24,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analysis::ratc_gains, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::roll_gains, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::synthesize, m)?)?;
+    m.add_function(wrap_pyfunction!(imaging::footprint, m)?)?;
     m.add_class::<closedloop::PyPlan>()?;
     m.add_class::<closedloop::PyWind>()?;
     m.add_class::<closedloop::PyAutopilotSpec>()?;

@@ -15,6 +15,7 @@ __all__ = [
     "Trim",
     "Wind",
     "autopilot_spec",
+    "footprint",
     "linear_model",
     "plan_circle",
     "plan_dubins",
@@ -294,3 +295,11 @@ def run_batch(
 def synthesize(
     aircraft: Aircraft, va: float = 25.0, autopilot: AutopilotSpec | None = None
 ) -> dict[str, Any]: ...
+def footprint(
+    states: _ArrayLike,
+    track_course: _ArrayLike,
+    lateral_error: _ArrayLike,
+    agl_m: float,
+    pitch_tilt: float = 0.0,
+    roll_tilt: float = 0.0,
+) -> _F: ...

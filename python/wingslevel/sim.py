@@ -75,16 +75,28 @@ class FlightResult:
     plan: str = ""
     aircraft: str = ""
     command_names: list[str] = field(default_factory=list)
+    segments: list[dict[str, Any]] = field(default_factory=list)
 
     @classmethod
     def _from_core(
-        cls, d: dict[str, Any], autopilot: str, plan: str, aircraft: str
+        cls,
+        d: dict[str, Any],
+        autopilot: str,
+        plan: str,
+        aircraft: str,
+        segments: list[dict[str, Any]] | None = None,
     ) -> FlightResult:
         keys = (
             "t state inputs euler va alpha beta chi commands segment kind lateral_error "
             "wind_ned end command_names"
         ).split()
-        return cls(**{k: d[k] for k in keys}, autopilot=autopilot, plan=plan, aircraft=aircraft)
+        return cls(
+            **{k: d[k] for k in keys},
+            autopilot=autopilot,
+            plan=plan,
+            aircraft=aircraft,
+            segments=list(segments or []),
+        )
 
     @property
     def phi(self) -> npt.NDArray[np.float64]:
@@ -118,6 +130,63 @@ class FlightResult:
             raise ValueError(f"`agl_m` must be a finite height >= 0 m, got {agl_m}")
         right = self.lateral_error - agl_m * np.tan(self.phi)
         return right if convention == "right" else -right
+
+    def track_course(self) -> npt.NDArray[np.float64]:
+        """Course of the desired track at each sample, rad: the line direction, or the
+        orbit tangent at the aircraft's bearing from the centre.
+
+        Returns
+        -------
+        ndarray
+        """
+        if not self.segments:
+            raise ValueError("this result carries no plan segments (build it with Simulator.run)")
+        out = np.empty(len(self.t))
+        n, e = self.state[:, 0], self.state[:, 1]
+        for k, seg in enumerate(self.segments):
+            m = self.segment == k
+            if not m.any():
+                continue
+            if seg["kind"] == "line":
+                dn, de = seg["direction"]
+                out[m] = np.arctan2(de, dn)
+            else:
+                cn, ce = seg["center"]
+                bearing = np.arctan2(e[m] - ce, n[m] - cn)
+                out[m] = bearing + seg["lambda"] * np.pi / 2
+        return out
+
+    def footprint(
+        self, agl_m: float, pitch_tilt_rad: float = 0.0, roll_tilt_rad: float = 0.0
+    ) -> npt.NDArray[np.float64]:
+        """Geometric image-centre offset from the desired track, shape (n, 2).
+
+        The camera boresight (body z, tilted by the mounting angles, same signs as pitch and
+        roll) is carried through the full attitude to flat ground ``agl_m`` below, and
+        resolved along and across the desired track; the cross-track part includes the
+        aircraft's own lateral error and is positive to the right. With pitch and heading
+        error zero it equals :meth:`image_error` (``e_right - h tan(phi)``).
+
+        Parameters
+        ----------
+        agl_m : float
+            Height above ground, m.
+        pitch_tilt_rad, roll_tilt_rad : float
+            Camera mounting angles, rad.
+
+        Returns
+        -------
+        ndarray
+            Columns (along, cross), m.
+        """
+        return _core.footprint(
+            self.state,
+            self.track_course(),
+            self.lateral_error,
+            agl_m,
+            pitch_tilt_rad,
+            roll_tilt_rad,
+        )
 
     def to_pandas(self) -> pd.DataFrame:
         """The time histories as a DataFrame indexed by time (angles in rad).
@@ -263,6 +332,7 @@ class Simulator:
                 )
         if wind is not None and not isinstance(wind, Wind):
             raise TypeError(f"`wind` must be a wingslevel Wind, got {type(wind).__name__}")
+        self._segments = plan.segments()
         self._core = _core.Simulator(
             aircraft, autopilot, plan, wind, dt, chi_inf, k_path, k_orbit, seed
         )
@@ -318,7 +388,9 @@ class Simulator:
         """
         d = self._core.run(duration, until_plan_end, record_every)
         c = self._core
-        return FlightResult._from_core(d, c.autopilot_name, c.plan_label, c.aircraft_name)
+        return FlightResult._from_core(
+            d, c.autopilot_name, c.plan_label, c.aircraft_name, self._segments
+        )
 
 
 def run_batch(
@@ -347,6 +419,6 @@ def run_batch(
         raise ValueError("`simulators` must not contain the same simulator twice")
     out = _core.run_batch(cores, duration, until_plan_end, record_every)
     return [
-        FlightResult._from_core(d, c.autopilot_name, c.plan_label, c.aircraft_name)
-        for d, c in zip(out, cores, strict=True)
+        FlightResult._from_core(d, c.autopilot_name, c.plan_label, c.aircraft_name, s._segments)
+        for d, c, s in zip(out, cores, simulators, strict=True)
     ]
