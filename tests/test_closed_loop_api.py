@@ -104,3 +104,17 @@ def test_compare_job_runs_and_reports_ratios(tmp_path) -> None:
     files = compare.write_outputs(res, tmp_path)
     assert any(f.suffix == ".png" for f in files) and (tmp_path / "flight_tables.csv").exists()
     assert "Minion" in (tmp_path / "tables.txt").read_text()
+
+
+def test_plot_and_progress_bar(aerosonde: wl.Aircraft, capsys) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    sims = [wl.Simulator(aerosonde, wl.autopilots.ratc(), wl.plans.circle(), seed=s) for s in (1, 2)]
+    rs = wl.run_batch(sims, 20.0, progress=True)
+    assert "flights" in capsys.readouterr().err
+    fig = rs[0].plot()
+    assert len(fig.axes) == 7
+    plt.close(fig)

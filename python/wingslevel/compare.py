@@ -13,6 +13,7 @@ import argparse
 import importlib.resources
 import io
 import math
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -122,8 +123,6 @@ def run_compare(
     -------
     CompareResult
     """
-    from tqdm.auto import tqdm
-
     if not seeds:
         raise ValueError("`seeds` must name at least one seed")
     ac = wl.Aircraft.preset(aircraft)
@@ -144,13 +143,8 @@ def run_compare(
         )
         for f, c, s in jobs
     ]
-    disable = None if progress is None else not progress
-    results: list[FlightResult] = []
-    chunk = 6
-    with tqdm(total=len(sims), desc="flights", unit="flight", disable=disable) as bar:
-        for i in range(0, len(sims), chunk):
-            results.extend(wl.run_batch(sims[i : i + chunk], 3600.0))
-            bar.update(len(sims[i : i + chunk]))
+    show = sys.stderr.isatty() if progress is None else progress
+    results = wl.run_batch(sims, 3600.0, progress=show)
     rows = []
     flights: dict[str, list[FlightResult]] = {f: [] for f in plans}
     for (f, c, s), r in zip(jobs, results, strict=True):

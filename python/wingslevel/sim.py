@@ -18,6 +18,7 @@ from wingslevel._core import Aircraft, AutopilotSpec, Plan, Wind
 
 if TYPE_CHECKING:
     import pandas as pd
+    from matplotlib.figure import Figure
 
 __all__ = ["KIND_NAMES", "FlightResult", "Simulator", "run_batch"]
 
@@ -187,6 +188,23 @@ class FlightResult:
             pitch_tilt_rad,
             roll_tilt_rad,
         )
+
+    def plot(self, agl: Sequence[float] = (150.0, 450.0)) -> Figure:
+        """Track, roll, lateral and image errors, sideslip and surfaces on one figure
+        (:func:`wingslevel.plots.compare_figure` with this flight alone).
+
+        Parameters
+        ----------
+        agl : sequence of float
+            Heights for the image-error panels, m.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from wingslevel import plots
+
+        return plots.compare_figure([self], agl_m=agl)
 
     def to_pandas(self) -> pd.DataFrame:
         """The time histories as a DataFrame indexed by time (angles in rad).
@@ -398,6 +416,7 @@ def run_batch(
     duration: float = 3600.0,
     until_plan_end: bool = True,
     record_every: int = 1,
+    progress: bool = False,
 ) -> list[FlightResult]:
     """Fly several simulators in parallel (Rust threads, interpreter released).
 
@@ -409,6 +428,8 @@ def run_batch(
         Distinct simulator objects.
     duration, until_plan_end, record_every
         As in :meth:`Simulator.run`.
+    progress : bool
+        Show a tqdm progress bar (the batch then runs in parallel chunks).
 
     Returns
     -------
@@ -417,7 +438,18 @@ def run_batch(
     cores = [s._core for s in simulators]
     if len({id(c) for c in cores}) != len(cores):
         raise ValueError("`simulators` must not contain the same simulator twice")
-    out = _core.run_batch(cores, duration, until_plan_end, record_every)
+    if progress:
+        from tqdm.auto import tqdm
+
+        out = []
+        chunk = 8
+        with tqdm(total=len(cores), desc="flights", unit="flight") as bar:
+            for i in range(0, len(cores), chunk):
+                part = cores[i : i + chunk]
+                out.extend(_core.run_batch(part, duration, until_plan_end, record_every))
+                bar.update(len(part))
+    else:
+        out = _core.run_batch(cores, duration, until_plan_end, record_every)
     return [
         FlightResult._from_core(d, c.autopilot_name, c.plan_label, c.aircraft_name, s._segments)
         for d, c, s in zip(out, cores, simulators, strict=True)
