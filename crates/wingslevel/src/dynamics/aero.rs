@@ -48,10 +48,10 @@ impl AirData {
 pub fn stall_sigma(p: &AircraftParams, alpha: f64) -> f64 {
     let m = p.stall.m;
     let a0 = p.stall.alpha0;
-    // Written with exp of bounded arguments: for |alpha| < pi/2 and M = 50 the exponents
-    // stay below ~100, well inside f64 range.
-    let e1 = (-m * (alpha - a0)).exp();
+    // e1 = exp(-M (alpha - alpha0)) = exp(2 M alpha0) / e2: one exponential instead of two.
+    // For |alpha| <= pi and M alpha0 <= ~300 every term stays inside f64 range.
     let e2 = (m * (alpha + a0)).exp();
+    let e1 = (2.0 * m * a0).exp() / e2;
     (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2))
 }
 
@@ -112,7 +112,13 @@ impl AeroModel {
         let rs = self.quarter_rho_s * va; // q_bar S / (2 Va)
         let (alpha, beta) = (air.alpha, air.beta);
         let (pr, qr, rr) = (pqr.x, pqr.y, pqr.z);
-        let (sa, ca) = alpha.sin_cos();
+        // sin and cos of alpha = atan2(w_r, u_r) straight from the velocity components.
+        let uw = (air.v_air.x * air.v_air.x + air.v_air.z * air.v_air.z).sqrt();
+        let (sa, ca) = if uw > 0.0 && va >= VA_MIN {
+            (air.v_air.z / uw, air.v_air.x / uw)
+        } else {
+            alpha.sin_cos()
+        };
 
         let sigma = stall_sigma(p, alpha);
         let lin = p.lift.c_l_0 + p.lift.c_l_alpha * alpha;
