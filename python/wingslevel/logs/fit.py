@@ -27,7 +27,7 @@ A fit is refused (``identifiable=False``; the coefficients ``a1``, ``a2``, ``d``
 intervals are NaN, the least-squares numbers kept only in ``raw`` for diagnosis) when:
 the sample rate is below 10 Hz or below 5x the fitted bandwidth ``a1 / 2 pi``; the aircraft
 is on the ground (median groundspeed < 3 m/s); the input or the rate is not excited
-(standard deviation below 5x its noise floor, estimated from second differences); the
+(standard deviation below 5x its noise floor, estimated from fourth differences); the
 input is collinear with the other surface (``|corr| > 0.9`` or VIF > 10, e.g. the autopilot
 mixing aileron into rudder: the yaw due to aileron would be credited to the rudder); too
 few samples; or a coefficient's 95 % interval is wider than +-50 % of its value.
@@ -247,10 +247,17 @@ def _svf(t: np.ndarray, x: np.ndarray, lam: float) -> tuple[np.ndarray, np.ndarr
 
 
 def _noise_floor(x: np.ndarray) -> float:
-    if x.size < 5:
+    """White-noise standard deviation from 4th differences (``var = 70 sigma^2`` for white noise).
+
+    A 4th difference passes a sine at ``omega`` with gain ``(2 sin(omega h / 2))^4``, so a
+    deliberate excitation at a few Hz (e.g. above the dutch roll at 50 Hz logging) is not
+    mistaken for noise, as it was with 2nd differences (gain ``(omega h)^2``: any input
+    above ~fs/9 read as SNR < 5 whatever its amplitude).
+    """
+    if x.size < 9:
         return float("nan")
-    d2 = np.diff(x, 2)
-    return float(np.std(d2) / math.sqrt(6.0))
+    d4 = np.diff(x, 4)
+    return float(np.std(d4) / math.sqrt(70.0))
 
 
 def _ljung_box(res: np.ndarray, lags: int) -> float:
