@@ -4,7 +4,8 @@
 with rudder and aileron excited independently by multisines; :func:`write_tlog` writes
 MAVLink 2 ATTITUDE, SERVO_OUTPUT_RAW, GLOBAL_POSITION_INT, VFR_HUD, HEARTBEAT (AUTO) and
 PARAM_VALUE (SERVOn_FUNCTION/MIN/TRIM/MAX/REVERSED, so the loader's mapping is exercised)
-with sensor noise and PWM quantization.
+with sensor noise and PWM quantization. :func:`simulate_nonlinear` flies the full 6-DOF
+model (``wl.Dynamics``) near trim instead, with the truth from ``wl.linear_model``.
 """
 
 from __future__ import annotations
@@ -170,7 +171,12 @@ def write_tlog(
     position_rate_hz: float = 10.0,
     seed: int = 1,
 ) -> None:
-    """Write ``truth`` (from :func:`simulate_lateral`) as a MAVLink 2 telemetry log.
+    """Write ``truth`` (:func:`simulate_lateral` or :func:`simulate_nonlinear`) as a tlog.
+
+    Optional columns ``theta``, ``p``/``q``/``r`` (body rates), ``elevator``, ``throttle``,
+    ``vn``/``ve`` and ``h`` (height change, m) are used when present (the nonlinear
+    simulator gives them); otherwise pitch is 0, the body rates follow from the Euler rates
+    at theta = 0, elevator is at PWM trim, throttle at 0.6 and the velocity along ``psi``.
 
     Parameters
     ----------
@@ -215,19 +221,31 @@ def write_tlog(
     phi = truth["phi"].to_numpy() + rng.normal(0, noise.angle_rad, m)
     psi_true = truth["psi"].to_numpy()
     yaw = (psi_true + rng.normal(0, noise.angle_rad, m) + math.pi) % (2 * math.pi) - math.pi
-    pitch = rng.normal(0, noise.angle_rad, m)
-    # body rates from Euler rates (theta = 0): p = phi_dot, q = psi_dot sin phi, r = psi_dot cos phi
-    phi_t = truth["phi"].to_numpy()
-    p = truth["phi_dot"].to_numpy() + rng.normal(0, noise.rate_rad_s, m)
-    q = truth["psi_dot"].to_numpy() * np.sin(phi_t) + rng.normal(0, noise.rate_rad_s, m)
-    r = truth["psi_dot"].to_numpy() * np.cos(phi_t) + rng.normal(0, noise.rate_rad_s, m)
+    theta_t = truth["theta"].to_numpy() if "theta" in truth else np.zeros(m)
+    pitch = theta_t + rng.normal(0, noise.angle_rad, m)
+    if all(c in truth for c in ("p", "q", "r")):  # body rates from the simulator
+        p0, q0, r0 = (truth[c].to_numpy() for c in ("p", "q", "r"))
+    else:  # body rates from Euler rates (theta = 0)
+        phi_t = truth["phi"].to_numpy()
+        p0 = truth["phi_dot"].to_numpy()
+        q0 = truth["psi_dot"].to_numpy() * np.sin(phi_t)
+        r0 = truth["psi_dot"].to_numpy() * np.cos(phi_t)
+    p = p0 + rng.normal(0, noise.rate_rad_s, m)
+    q = q0 + rng.normal(0, noise.rate_rad_s, m)
+    r = r0 + rng.normal(0, noise.rate_rad_s, m)
     pwm = {}
     for name, col in (("aileron", "aileron"), ("rudder", "rudder")):
         pwm[chans[name].channel] = np.rint(
             chans[name].from_normalized(truth[col].to_numpy() / throw)
         )
-    pwm[chans["elevator"].channel] = np.full(m, chans["elevator"].pwm_trim)
-    pwm[chans["throttle"].channel] = np.rint(np.full(m, chans["throttle"].from_normalized(0.6)))
+    if "elevator" in truth:
+        pwm[chans["elevator"].channel] = np.rint(
+            chans["elevator"].from_normalized(truth["elevator"].to_numpy() / throw)
+        )
+    else:
+        pwm[chans["elevator"].channel] = np.full(m, chans["elevator"].pwm_trim)
+    thr = truth["throttle"].to_numpy() if "throttle" in truth else np.full(m, 0.6)
+    pwm[chans["throttle"].channel] = np.rint(chans["throttle"].from_normalized(thr))
     lat, lon = to_latlon(
         truth["n"].to_numpy() + rng.normal(0, noise.position_m, m),
         truth["e"].to_numpy() + rng.normal(0, noise.position_m, m),
@@ -235,8 +253,9 @@ def write_tlog(
         home[1],
     )
     va = truth["airspeed"].to_numpy()
-    vn = va * np.cos(psi_true)
-    ve = va * np.sin(psi_true)
+    vn = truth["vn"].to_numpy() if "vn" in truth else va * np.cos(psi_true)
+    ve = truth["ve"].to_numpy() if "ve" in truth else va * np.sin(psi_true)
+    alt = relative_alt + (truth["h"].to_numpy() if "h" in truth else np.zeros(m))
     pos_every = max(1, round((1.0 / position_rate_hz) / np.median(np.diff(t))))
 
     records: list[tuple[float, bytes]] = []
@@ -277,8 +296,8 @@ def write_tlog(
                     ms,
                     round(lat[i] * 1e7),
                     round(lon[i] * 1e7),
-                    round((home[2] + relative_alt) * 1000),
-                    round(relative_alt * 1000),
+                    round((home[2] + alt[i]) * 1000),
+                    round(alt[i] * 1000),
                     round(vn[i] * 100),
                     round(ve[i] * 100),
                     0,
@@ -292,7 +311,7 @@ def write_tlog(
                     float(va[i]),
                     int(math.degrees(psi_true[i]) % 360),
                     60,
-                    float(home[2] + relative_alt),
+                    float(home[2] + alt[i]),
                     0.0,
                 ),
             )
@@ -300,3 +319,240 @@ def write_tlog(
         for ts, buf in records:
             f.write(struct.pack(">Q", int(ts * 1e6)))
             f.write(buf)
+
+
+# --------------------------------------------------------------------------- nonlinear
+
+
+def _harmonic_multisine(
+    t: np.ndarray,
+    harmonics: np.ndarray,
+    f0: float,
+    std: float,
+    rng: np.random.Generator,
+) -> np.ndarray:
+    """Sum of sines at ``harmonics * f0`` with random phases, scaled to ``std``.
+
+    On a record of ``1 / f0`` seconds two such signals on disjoint harmonic sets are
+    exactly orthogonal (uncorrelated), not just approximately.
+    """
+    phases = rng.uniform(0.0, 2.0 * math.pi, harmonics.size)
+    w = 2.0 * math.pi * f0 * harmonics.astype(float)
+    x = np.sum(np.sin(w[:, None] * t[None, :] + phases[:, None]), axis=0)
+    rms = math.sqrt(harmonics.size / 2.0)  # exact RMS over whole periods
+    return x * (std / rms)
+
+
+def _quat_to_euler(e0: float, e1: float, e2: float, e3: float) -> tuple[float, float, float]:
+    phi = math.atan2(2.0 * (e0 * e1 + e2 * e3), e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2)
+    theta = math.asin(max(-1.0, min(1.0, 2.0 * (e0 * e2 - e1 * e3))))
+    psi = math.atan2(2.0 * (e0 * e3 + e1 * e2), e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3)
+    return phi, theta, psi
+
+
+def nonlinear_truth(aircraft: object, va: float = 25.0) -> dict[str, float]:
+    """Model coefficients of eq:gen51 and the roll model at straight-level trim (``wl.linear_model``)."""
+    import wingslevel as wl
+
+    ac = wl.Aircraft.preset(aircraft) if isinstance(aircraft, str) else aircraft
+    lm = wl.linear_model(ac, wl.trim(ac, va))
+    return {k: float(getattr(lm, k)) for k in ("a_psi1", "a_psi2", "a_phi1", "a_phi2")}
+
+
+def simulate_nonlinear(
+    aircraft: object = "aerosonde",
+    duration_s: float = 60.0,
+    rate_hz: float = 50.0,
+    seed: int = 0,
+    *,
+    va: float = 25.0,
+    dt: float = 0.005,
+    rudder_band_hz: tuple[float, float] = (4.0, 8.0),
+    aileron_band_hz: tuple[float, float] = (3.0, 6.0),
+    rudder_std: float = 0.05,
+    aileron_std: float = 0.04,
+    n_sines: int = 16,
+    period_s: float = 20.0,
+    settle_s: float = 6.0,
+    k_phi: float = 0.3,
+    k_psi: float = 0.3,
+) -> pd.DataFrame:
+    """Fly the nonlinear 6-DOF model (``wl.Dynamics``, RK4) with independent surface excitation.
+
+    Starts at straight-level trim at ``va``; a light stabilising loop keeps it there
+    (elevator pitch PD with a slow altitude hold, throttle airspeed P, a weak bank hold on the
+    ailerons with a slower heading hold into it). The rudder is open loop: trim plus its
+    excitation only, so it is exogenous. The rudder and the aileron excitations are random-
+    phase multisines on disjoint sets of harmonics of ``1 / period_s`` (alternate harmonics
+    of the same band when the bands overlap), hence uncorrelated over the record (exactly
+    over whole periods).
+    Surfaces and states are recorded (truth, no noise) at ``rate_hz``; :func:`write_tlog` adds
+    the sensor noise.
+
+    Parameters
+    ----------
+    aircraft : Aircraft or str
+        The airframe (or a preset name).
+    duration_s, rate_hz : float
+        Record length (s) and output rate (Hz; 25-50 for identification).
+    seed : int
+        Random seed (multisine phases).
+    va : float
+        Trim airspeed (m/s).
+    dt : float
+        Integration step (s); ``1 / (rate_hz dt)`` must be an integer.
+    rudder_band_hz, aileron_band_hz : tuple of float
+        Excitation bands (Hz).
+    rudder_std, aileron_std : float
+        Excitation standard deviations (rad).
+    n_sines : int
+        Sines per surface.
+    period_s : float
+        Multisine period (s); the sines are harmonics of ``1 / period_s``, so a record of a
+        whole number of periods has exactly uncorrelated rudder and aileron inputs.
+    settle_s : float
+        Unlogged lead-in (s): the excitation fades in over its first half so the start-up
+        transients (dutch roll, spiral, the slow loops) have decayed when logging starts and
+        the logged motion is the periodic response to the excitation.
+    k_phi, k_psi : float
+        Bank hold (rad aileron per rad bank) and heading-to-bank gain (rad per rad).
+
+    Returns
+    -------
+    DataFrame
+        Indexed by ``t_s`` (0-based): ``phi``, ``theta``, ``psi`` (unwrapped), ``phi_dot``,
+        ``psi_dot`` (Euler rates), ``p``, ``q``, ``r``, ``beta``, ``aileron``, ``rudder``,
+        ``elevator``, ``throttle``, ``n``, ``e``, ``h``, ``vn``, ``ve``, ``airspeed``;
+        ``attrs`` holds the true coefficients (:func:`nonlinear_truth`) and the trim.
+    """
+    import wingslevel as wl
+
+    if duration_s <= 0 or rate_hz <= 0 or dt <= 0:
+        raise ParameterError("duration_s, rate_hz and dt must be positive")
+    every = round(1.0 / (rate_hz * dt))
+    if every < 1 or abs(every * rate_hz * dt - 1.0) > 1e-9:
+        raise ParameterError(f"1 / (rate_hz dt) must be an integer, got {1.0 / (rate_hz * dt)}")
+    ac = wl.Aircraft.preset(aircraft) if isinstance(aircraft, str) else aircraft
+    tr = wl.trim(ac, va)
+    lm = wl.linear_model(ac, tr)
+    dyn = wl.Dynamics(ac, dt)
+    rng = np.random.default_rng(seed)
+
+    # disjoint harmonic sets of f0 = 1 / period
+    if period_s <= 0 or settle_s < 0:
+        raise ParameterError("period_s must be positive and settle_s non-negative")
+    f0 = 1.0 / period_s
+
+    def harmonics(band: tuple[float, float]) -> np.ndarray:
+        return np.arange(math.ceil(band[0] / f0), math.floor(band[1] / f0) + 1)
+
+    hr, ha = harmonics(rudder_band_hz), harmonics(aileron_band_hz)
+    shared = np.intersect1d(hr, ha)
+    if shared.size:  # overlapping bands: even harmonics to the rudder, odd to the aileron
+        hr = np.setdiff1d(hr, shared[shared % 2 == 1])
+        ha = np.setdiff1d(ha, shared[shared % 2 == 0])
+    if hr.size < n_sines or ha.size < n_sines:
+        raise ParameterError("excitation bands too narrow for n_sines on harmonics of 1/period")
+    hr = np.sort(rng.choice(hr, n_sines, replace=False))
+    ha = np.sort(rng.choice(ha, n_sines, replace=False))
+    k0 = round(settle_s / dt)  # first logged step
+    n_steps = k0 + round(duration_s / dt)
+    tf = dt * (np.arange(n_steps + 1) - k0)
+    # the excitation at the grid points (logged) and at the step midpoints (applied): RK4
+    # holds the inputs over a step, so applying u(t_k + dt/2) makes the plant see the smooth
+    # multisine to O(dt^2) instead of one delayed by dt/2 (a delay of a few ms shifts the
+    # fitted a1 by several per cent: a1 is read from the phase at 20-40 rad/s)
+    t_both = np.concatenate([tf, tf + 0.5 * dt])
+    state_r = np.random.default_rng(rng.integers(2**63))
+    state_a = np.random.default_rng(rng.integers(2**63))
+    exc_r2 = _harmonic_multisine(t_both, hr, f0, rudder_std, state_r)
+    exc_a2 = _harmonic_multisine(t_both, ha, f0, aileron_std, state_a)
+    exc_r, exc_r_mid = exc_r2[: tf.size], exc_r2[tf.size :]
+    exc_a, exc_a_mid = exc_a2[: tf.size], exc_a2[tf.size :]
+    if settle_s > 0:  # raised-cosine fade-in over the first half of the lead-in
+        ramp = np.clip((t_both + settle_s) / (0.5 * settle_s), 0.0, 1.0)
+        fade = 0.5 - 0.5 * np.cos(math.pi * ramp)
+        exc_r, exc_r_mid = exc_r * fade[: tf.size], exc_r_mid * fade[tf.size :]
+        exc_a, exc_a_mid = exc_a * fade[: tf.size], exc_a_mid * fade[tf.size :]
+
+    de0, da0, dr0, dt0 = (float(v) for v in tr.inputs)
+    theta0 = float(tr.theta)
+    # pitch PD (theta_ddot = -a1 theta_dot - a2 theta + a3 delta_e): stiffen and damp a little
+    k_th, k_q = -1.0, -0.1
+    k_h, k_v = 0.01, 0.1
+    x = np.asarray(tr.state, dtype=float).copy()
+    h0 = -float(x[2])
+    _, _, psi_prev = _quat_to_euler(*x[6:10])
+    psi0 = psi_prev
+    psi_unwrap = psi0
+    m = (n_steps - k0) // every + 1
+    cols = (
+        "phi theta psi phi_dot psi_dot p q r beta aileron rudder elevator throttle "
+        "n e h vn ve airspeed"
+    ).split()
+    out = np.empty((m, len(cols)))
+    row = 0
+    for k in range(n_steps + 1):
+        pn, pe, p_down, u, v, w = (float(c) for c in x[0:6])
+        phi, theta, psi = _quat_to_euler(*x[6:10])
+        p, q, r = float(x[10]), float(x[11]), float(x[12])
+        dpsi = (psi - psi_prev + math.pi) % (2.0 * math.pi) - math.pi
+        psi_unwrap += dpsi
+        psi_prev = psi
+        vt = math.sqrt(u * u + v * v + w * w)
+        h = -p_down
+        theta_c = theta0 + max(-0.1, min(0.1, k_h * (h0 - h)))
+        de = de0 + k_th * (theta_c - theta) - k_q * q
+        dth = max(0.0, min(1.0, dt0 + k_v * (va - vt)))
+        phi_c = max(-0.2, min(0.2, k_psi * (psi0 - psi_unwrap)))
+        da_fb = da0 + k_phi * (phi_c - phi)
+        da = da_fb + exc_a[k]
+        dr = dr0 + exc_r[k]
+        if k >= k0 and (k - k0) % every == 0:
+            sph, cph = math.sin(phi), math.cos(phi)
+            cth = math.cos(theta)
+            # NED velocity (no wind): R(phi, theta, psi) [u v w]
+            sps, cps, sth = math.sin(psi), math.cos(psi), math.sin(theta)
+            vn = (
+                cth * cps * u
+                + (sph * sth * cps - cph * sps) * v
+                + (cph * sth * cps + sph * sps) * w
+            )
+            ve = (
+                cth * sps * u
+                + (sph * sth * sps + cph * cps) * v
+                + (cph * sth * sps - sph * cps) * w
+            )
+            out[row] = (
+                phi,
+                theta,
+                psi_unwrap,
+                p + (q * sph + r * cph) * math.tan(theta),
+                (q * sph + r * cph) / cth,
+                p,
+                q,
+                r,
+                math.asin(max(-1.0, min(1.0, v / vt))),
+                da,
+                dr,
+                de,
+                dth,
+                pn,
+                pe,
+                h,
+                vn,
+                ve,
+                vt,
+            )
+            row += 1
+        if k == n_steps:
+            break
+        x = dyn.step(x, (de, da_fb + exc_a_mid[k], dr0 + exc_r_mid[k], dth))
+        if not np.all(np.isfinite(x)):
+            raise ParameterError(f"simulation diverged at t = {tf[k]:.2f} s")
+    frame = pd.DataFrame(out[:row], columns=cols, index=pd.Index(tf[k0::every][:row], name="t_s"))
+    frame.attrs["truth"] = {
+        k: float(getattr(lm, k)) for k in ("a_psi1", "a_psi2", "a_phi1", "a_phi2")
+    }
+    frame.attrs["trim"] = {"va": va, "theta": theta0, "inputs": [de0, da0, dr0, dt0]}
+    return frame
