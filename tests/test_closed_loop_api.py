@@ -101,6 +101,9 @@ def test_compare_job_runs_and_reports_ratios(tmp_path) -> None:
     assert (res.per_seed.end == "plan_finished").all()
     # the paper's qualitative finding on roll holds on every plan
     assert (res.ratios.roll_rms_sim > 1.5).all(), res.ratios
+    # every simulated ratio is computed (img450 is the column the paper also has)
+    sim_cols = [c for c in res.ratios.columns if c.endswith("_sim")]
+    assert res.ratios[sim_cols].notna().all().all(), res.ratios
     files = compare.write_outputs(res, tmp_path)
     assert any(f.suffix == ".png" for f in files) and (tmp_path / "flight_tables.csv").exists()
     assert "Minion" in (tmp_path / "tables.txt").read_text()

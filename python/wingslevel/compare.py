@@ -199,9 +199,10 @@ def run_compare(
         row["lat_std_paper"] = a.lat_std_m_paper / b.lat_std_m_paper
         for h in agl:
             tag = f"img{h:g}"
-            row[f"{tag}_rms_sim"] = (
-                a[f"{tag}_rms_m"] / b[f"{tag}_rms_m"] if f"{tag}_rms_m" in a else math.nan
-            )
+            # The merge suffixes a column "_sim" only where the paper has the same column
+            # (img450_rms_m), so look for both spellings.
+            col = next((c for c in (f"{tag}_rms_m_sim", f"{tag}_rms_m") if c in a), None)
+            row[f"{tag}_rms_sim"] = math.nan if col is None else a[col] / b[col]
         if "img150_mean_m_paper" in a:
             row["img150_rms_paper"] = float(
                 rms(a.img150_mean_m_paper, a.img150_std_m_paper)
