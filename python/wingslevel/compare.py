@@ -122,8 +122,6 @@ def run_compare(
     -------
     CompareResult
     """
-    from tqdm.auto import tqdm
-
     if not seeds:
         raise ValueError("`seeds` must name at least one seed")
     ac = wl.Aircraft.preset(aircraft)
@@ -145,6 +143,12 @@ def run_compare(
         for f, c, s in jobs
     ]
     disable = None if progress is None else not progress
+    if disable:
+        # tqdm.auto warns on import in a Jupyter kernel without ipywidgets (TqdmWarning),
+        # even for a bar that is never shown.
+        from tqdm import tqdm
+    else:
+        from tqdm.auto import tqdm
     results: list[FlightResult] = []
     chunk = 6
     with tqdm(total=len(sims), desc="flights", unit="flight", disable=disable) as bar:
