@@ -408,7 +408,7 @@ pub fn autopilot_spec(
 }
 
 impl PyAutopilotSpec {
-    fn build(&self, dynm: &Dynamics, va: f64) -> wingslevel::Result<Autopilot> {
+    pub(crate) fn build(&self, dynm: &Dynamics, va: f64) -> wingslevel::Result<Autopilot> {
         let t = wingslevel::trim(dynm, va, 0.0, f64::INFINITY)?;
         let gains = match self.gains {
             Some(g) => g,

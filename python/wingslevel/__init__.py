@@ -9,7 +9,7 @@ Units are SI (m, s, kg, rad) everywhere; degrees appear only in printed tables a
 
 from __future__ import annotations
 
-from wingslevel import autopilots, design, plans
+from wingslevel import autopilots, design, envs, plans
 from wingslevel._core import (
     Aircraft,
     AutopilotSpec,
@@ -53,6 +53,7 @@ __all__ = [
     "__version__",
     "autopilots",
     "design",
+    "envs",
     "linear_model",
     "plans",
     "ratc_gains",

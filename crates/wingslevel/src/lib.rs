@@ -14,6 +14,7 @@ pub mod autopilot;
 pub mod batch;
 pub mod design;
 pub mod dynamics;
+pub mod env;
 pub mod error;
 pub mod guidance;
 pub mod image;

@@ -1,0 +1,513 @@
+//! Reinforcement-learning environments for Python: the `ImageSurvey` task core
+//! (`SurveyEnvCore`, one environment, one Rust call per agent step) and its batch
+//! (`SurveyEnvBatch`, many environments stepped in parallel). Glue only: observation,
+//! reward and termination live in `wingslevel::env`.
+
+use crate::aircraft::PyAircraft;
+use crate::closedloop::{PyAutopilotSpec, PyPlan, PyWind};
+use crate::errors::{BindError, BindResult};
+use numpy::{
+    AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods,
+    PyUntypedArrayMethods,
+};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use pyo3::{IntoPyObjectExt, intern};
+use wingslevel::Dynamics;
+use wingslevel::env::{
+    ActionMode, EnvConfig, FAILURE_NAMES, Info, NOISE_DIM, OBS_DIM, OBS_NAMES, Outcome,
+    ResetParams, SurveyEnv, step_many,
+};
+use wingslevel::guidance::{Follower, PathManager};
+use wingslevel::sim::Simulator;
+use wingslevel::wind::WindModel;
+
+const KIND_NAMES: [&str; 3] = ["line", "fillet", "orbit"];
+
+fn set_option(
+    cfg: &mut EnvConfig,
+    f: &mut Follower,
+    key: &str,
+    v: &Bound<'_, PyAny>,
+) -> PyResult<()> {
+    let x = || -> PyResult<f64> {
+        v.extract::<f64>()
+            .map_err(|_| PyValueError::new_err(format!("`{key}` must be a number, got {v}")))
+    };
+    match key {
+        "action_mode" => {
+            let s: String = v.extract().map_err(|_| {
+                PyValueError::new_err(format!("`action_mode` must be a string, got {v}"))
+            })?;
+            cfg.action_mode = ActionMode::from_name(&s).map_err(BindError)?;
+        }
+        "decimation" => {
+            let n: i64 = v.extract().map_err(|_| {
+                PyValueError::new_err(format!("`decimation` must be an integer, got {v}"))
+            })?;
+            if !(1..=10_000).contains(&n) {
+                return Err(PyValueError::new_err(format!(
+                    "`decimation` must be an integer in [1, 10000], got {n}"
+                )));
+            }
+            cfg.decimation = n as usize;
+        }
+        "assist_scale" => cfg.assist_scale = x()?,
+        "agl_m" => cfg.agl_m = x()?,
+        "image_scale_m" => cfg.image_scale_m = x()?,
+        "w_image" => cfg.w_image = x()?,
+        "w_effort" => cfg.w_effort = x()?,
+        "alive_bonus" => cfg.alive_bonus = x()?,
+        "failure_penalty" => cfg.failure_penalty = x()?,
+        "tube_m" => cfg.tube_m = x()?,
+        "phi_limit_rad" => cfg.phi_limit = x()?,
+        "alpha_limit_rad" => cfg.alpha_limit = x()?,
+        "max_altitude_loss_m" => cfg.max_altitude_loss_m = x()?,
+        "va_min" => cfg.va_min = x()?,
+        "va_max" => cfg.va_max = x()?,
+        "max_episode_s" => cfg.max_episode_s = x()?,
+        "init_lateral_m" => cfg.init_lateral_m = x()?,
+        "init_course_rad" => cfg.init_course_rad = x()?,
+        "init_bank_rad" => cfg.init_bank_rad = x()?,
+        "chi_inf" => f.chi_inf = x()?,
+        "k_path" => f.k_path = x()?,
+        "k_orbit" => f.k_orbit = x()?,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "unknown environment option `{other}`"
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn info_dict<'py>(py: Python<'py>, i: &Info) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item(intern!(py, "time"), i.time)?;
+    d.set_item(intern!(py, "lateral_error"), i.lateral_error)?;
+    d.set_item(intern!(py, "image_error"), i.image_error)?;
+    d.set_item(intern!(py, "segment"), i.segment)?;
+    d.set_item(
+        intern!(py, "segment_kind"),
+        KIND_NAMES[usize::from(i.kind).min(2)],
+    )?;
+    d.set_item(
+        intern!(py, "failure"),
+        FAILURE_NAMES[usize::from(i.failure).min(FAILURE_NAMES.len() - 1)],
+    )?;
+    d.set_item(intern!(py, "gust_seed"), i.gust_seed)?;
+    Ok(d)
+}
+
+/// A float action of `n` values from a numpy float32/float64 array (fast paths) or anything
+/// array-like.
+fn action_vec(a: &Bound<'_, PyAny>, n: usize) -> PyResult<[f64; 4]> {
+    let mut out = [0.0; 4];
+    let mut fill = |len: usize, get: &dyn Fn(usize) -> f64| -> PyResult<()> {
+        if len != n {
+            return Err(PyValueError::new_err(format!(
+                "`action` must have shape ({n},), got {len} values"
+            )));
+        }
+        for (k, o) in out.iter_mut().take(n).enumerate() {
+            let v = get(k);
+            if v.is_nan() {
+                return Err(PyValueError::new_err(format!("`action`[{k}] is NaN")));
+            }
+            *o = v;
+        }
+        Ok(())
+    };
+    if let Ok(arr) = a.cast::<PyArray1<f32>>() {
+        let v = arr
+            .to_vec()
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        fill(v.len(), &|k| f64::from(v[k]))?;
+    } else if let Ok(arr) = a.cast::<PyArray1<f64>>() {
+        let v = arr
+            .to_vec()
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        fill(v.len(), &|k| v[k])?;
+    } else {
+        let arr: PyArrayLike1<'_, f64, AllowTypeChange> = a
+            .extract()
+            .map_err(|_| PyValueError::new_err(format!("`action` must be {n} numbers, got {a}")))?;
+        let v = arr.as_array();
+        fill(v.len(), &|k| v[k])?;
+    }
+    Ok(out)
+}
+
+fn noise_arg(noise: (f64, f64, f64)) -> [f64; NOISE_DIM] {
+    [noise.0, noise.1, noise.2]
+}
+
+/// Core of one `ImageSurvey` environment (wrapped by `wingslevel.envs.ImageSurveyEnv`).
+#[pyclass(name = "SurveyEnvCore", module = "wingslevel._core")]
+#[derive(Clone)]
+pub struct PySurveyEnv {
+    inner: SurveyEnv,
+}
+
+#[pymethods]
+impl PySurveyEnv {
+    /// Build from the aircraft, the autopilot flying what the agent does not, the plan, the
+    /// wind, the physics step `dt` (s) and a dict of task options (see
+    /// `wingslevel.envs.ImageSurveyEnv`).
+    #[new]
+    #[pyo3(signature = (aircraft, autopilot, plan, wind = None, dt = 0.01, options = None))]
+    fn new(
+        aircraft: &PyAircraft,
+        autopilot: &PyAutopilotSpec,
+        plan: &PyPlan,
+        wind: Option<&PyWind>,
+        dt: f64,
+        options: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let mut cfg = EnvConfig::default();
+        let mut follower = Follower::default();
+        if let Some(d) = options {
+            for (k, v) in d.iter() {
+                let key: String = k.extract()?;
+                set_option(&mut cfg, &mut follower, &key, &v)?;
+            }
+        }
+        cfg.validate().map_err(BindError)?;
+        follower.validate().map_err(BindError)?;
+        let inner = build(aircraft, autopilot, plan, wind, dt, follower, cfg)?;
+        Ok(PySurveyEnv { inner })
+    }
+
+    /// Start an episode with gust seed `gust_seed` and the perturbation draws `noise`
+    /// (three numbers in [-1, 1]); returns `(observation, info)`.
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        gust_seed: u64,
+        noise: (f64, f64, f64),
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let o = self
+            .inner
+            .reset(&ResetParams {
+                gust_seed,
+                noise: noise_arg(noise),
+            })
+            .map_err(BindError)?;
+        let obs = PyArray1::from_slice(py, &o.obs);
+        PyTuple::new(py, [obs.into_any(), info_dict(py, &o.info)?.into_any()])
+    }
+
+    /// One agent step; returns `(observation, reward, terminated, truncated, info)`.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let n = self.inner.action_dim();
+        let a = action_vec(action, n)?;
+        let o: Outcome = self.inner.step(&a[..n]);
+        PyTuple::new(
+            py,
+            [
+                PyArray1::from_slice(py, &o.obs).into_any(),
+                o.reward.into_bound_py_any(py)?,
+                o.terminated.into_bound_py_any(py)?,
+                o.truncated.into_bound_py_any(py)?,
+                info_dict(py, &o.info)?.into_any(),
+            ],
+        )
+    }
+
+    /// Lower observation bounds.
+    #[getter]
+    fn obs_low<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        PyArray1::from_slice(py, &self.inner.obs_bounds().0)
+    }
+    /// Upper observation bounds.
+    #[getter]
+    fn obs_high<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        PyArray1::from_slice(py, &self.inner.obs_bounds().1)
+    }
+    /// Number of action entries.
+    #[getter]
+    fn action_dim(&self) -> usize {
+        self.inner.action_dim()
+    }
+    /// Agent steps before truncation.
+    #[getter]
+    fn max_steps(&self) -> u64 {
+        self.inner.max_steps()
+    }
+    /// Agent step, s.
+    #[getter]
+    fn agent_dt(&self) -> f64 {
+        self.inner.simulator().dynamics().dt() * self.inner.config().decimation as f64
+    }
+    /// Simulation time, s.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.simulator().time()
+    }
+    /// Current 13-value state.
+    #[getter]
+    fn state<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.state().as_slice())
+    }
+    /// Inputs applied in the last physics step `(delta_e, delta_a, delta_r, delta_t)`.
+    #[getter]
+    fn last_inputs(&self) -> Option<(f64, f64, f64, f64)> {
+        self.inner.simulator().last().map(|r| {
+            (
+                r.inputs.delta_e,
+                r.inputs.delta_a,
+                r.inputs.delta_r,
+                r.inputs.delta_t,
+            )
+        })
+    }
+    /// Observation entry names.
+    #[staticmethod]
+    fn obs_names() -> Vec<&'static str> {
+        OBS_NAMES.to_vec()
+    }
+}
+
+fn build(
+    aircraft: &PyAircraft,
+    autopilot: &PyAutopilotSpec,
+    plan: &PyPlan,
+    wind: Option<&PyWind>,
+    dt: f64,
+    follower: Follower,
+    cfg: EnvConfig,
+) -> BindResult<SurveyEnv> {
+    let dynm = Dynamics::new(aircraft.inner.clone(), dt)?;
+    let ap = autopilot.build(&dynm, plan.inner.airspeed_mps)?;
+    let w = match wind {
+        Some(w) => w.inner.clone(),
+        None => WindModel::calm(),
+    };
+    let steady = w.steady_ned;
+    let manager = PathManager::new(&plan.inner)?;
+    let sim = Simulator::new(dynm, ap, manager, follower, w, 0)?;
+    Ok(SurveyEnv::new(sim, follower, steady, cfg)?)
+}
+
+/// Many copies of one `SurveyEnvCore` stepped in parallel (rayon, interpreter released);
+/// results bit-identical to stepping the copies one by one.
+#[pyclass(name = "SurveyEnvBatch", module = "wingslevel._core")]
+pub struct PySurveyEnvBatch {
+    envs: Vec<SurveyEnv>,
+    out: Vec<Outcome>,
+    resets: Vec<Option<ResetParams>>,
+}
+
+type BatchResult<'py> = Bound<'py, PyTuple>;
+
+fn outcome_arrays<'py>(py: Python<'py>, out: &[Outcome]) -> PyResult<BatchResult<'py>> {
+    let n = out.len();
+    let mut obs = Vec::with_capacity(n * OBS_DIM);
+    let mut rew = Vec::with_capacity(n);
+    let mut term = Vec::with_capacity(n);
+    let mut trunc = Vec::with_capacity(n);
+    let mut time = Vec::with_capacity(n);
+    let mut lat = Vec::with_capacity(n);
+    let mut img = Vec::with_capacity(n);
+    let mut seg = Vec::with_capacity(n);
+    let mut kind = Vec::with_capacity(n);
+    let mut fail = Vec::with_capacity(n);
+    let mut seed = Vec::with_capacity(n);
+    for o in out {
+        obs.extend_from_slice(&o.obs);
+        rew.push(o.reward);
+        term.push(o.terminated);
+        trunc.push(o.truncated);
+        time.push(o.info.time);
+        lat.push(o.info.lateral_error);
+        img.push(o.info.image_error);
+        seg.push(o.info.segment as i64);
+        kind.push(o.info.kind);
+        fail.push(o.info.failure);
+        seed.push(o.info.gust_seed as i64);
+    }
+    let items: Vec<Bound<'py, PyAny>> = vec![
+        PyArray1::from_vec(py, obs)
+            .reshape([n, OBS_DIM])?
+            .into_any(),
+        PyArray1::from_vec(py, rew).into_any(),
+        PyArray1::from_vec(py, term).into_any(),
+        PyArray1::from_vec(py, trunc).into_any(),
+        PyArray1::from_vec(py, time).into_any(),
+        PyArray1::from_vec(py, lat).into_any(),
+        PyArray1::from_vec(py, img).into_any(),
+        PyArray1::from_vec(py, seg).into_any(),
+        PyArray1::from_vec(py, kind).into_any(),
+        PyArray1::from_vec(py, fail).into_any(),
+        PyArray1::from_vec(py, seed).into_any(),
+    ];
+    PyTuple::new(py, items)
+}
+
+fn noise_rows(
+    noise: &PyArrayLike2<'_, f64, AllowTypeChange>,
+    k: usize,
+) -> PyResult<Vec<[f64; NOISE_DIM]>> {
+    let v = noise.as_array();
+    if v.dim() != (k, NOISE_DIM) {
+        return Err(PyValueError::new_err(format!(
+            "`noise` must have shape ({k}, {NOISE_DIM}), got {:?}",
+            v.dim()
+        )));
+    }
+    Ok((0..k).map(|i| [v[[i, 0]], v[[i, 1]], v[[i, 2]]]).collect())
+}
+
+#[pymethods]
+impl PySurveyEnvBatch {
+    /// `num_envs` copies of `template`.
+    #[new]
+    fn new(template: &PySurveyEnv, num_envs: usize) -> PyResult<Self> {
+        if num_envs == 0 {
+            return Err(PyValueError::new_err("`num_envs` must be >= 1, got 0"));
+        }
+        Ok(PySurveyEnvBatch {
+            envs: vec![template.inner.clone(); num_envs],
+            out: vec![Outcome::default(); num_envs],
+            resets: vec![None; num_envs],
+        })
+    }
+
+    /// Reset every environment: `gust_seeds` (N,), `noise` (N, 3). Returns the tuple of
+    /// arrays `(obs, reward, terminated, truncated, time, lateral_error, image_error,
+    /// segment, kind, failure, gust_seed)`.
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        gust_seeds: Vec<u64>,
+        noise: PyArrayLike2<'py, f64, AllowTypeChange>,
+    ) -> PyResult<BatchResult<'py>> {
+        let n = self.envs.len();
+        if gust_seeds.len() != n {
+            return Err(PyValueError::new_err(format!(
+                "`gust_seeds` must have {n} values, got {}",
+                gust_seeds.len()
+            )));
+        }
+        let rows = noise_rows(&noise, n)?;
+        for (i, r) in self.resets.iter_mut().enumerate() {
+            *r = Some(ResetParams {
+                gust_seed: gust_seeds[i],
+                noise: rows[i],
+            });
+        }
+        self.run(py, &[])?;
+        outcome_arrays(py, &self.out)
+    }
+
+    /// Step every environment with its row of `actions` (N, action_dim), except those in
+    /// `reset_index`, which are reset with the matching `gust_seeds` and `noise` rows
+    /// instead (next-step autoreset). Returns the arrays of `reset`.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: &Bound<'py, PyAny>,
+        reset_index: Vec<usize>,
+        gust_seeds: Vec<u64>,
+        noise: PyArrayLike2<'py, f64, AllowTypeChange>,
+    ) -> PyResult<BatchResult<'py>> {
+        let n = self.envs.len();
+        let dim = self.envs[0].action_dim();
+        let k = reset_index.len();
+        if gust_seeds.len() != k {
+            return Err(PyValueError::new_err(format!(
+                "`gust_seeds` must have {k} values, got {}",
+                gust_seeds.len()
+            )));
+        }
+        let rows = noise_rows(&noise, k)?;
+        for (j, &i) in reset_index.iter().enumerate() {
+            if i >= n {
+                return Err(PyValueError::new_err(format!(
+                    "`reset_index` entry {i} out of range for {n} environments"
+                )));
+            }
+            self.resets[i] = Some(ResetParams {
+                gust_seed: gust_seeds[j],
+                noise: rows[j],
+            });
+        }
+        let acts: Vec<f64> = if let Ok(a) = actions.cast::<PyArray2<f32>>() {
+            check_shape(a.shape(), n, dim)?;
+            let r = a.readonly();
+            match r.as_slice() {
+                Ok(s) => s.iter().map(|&v| f64::from(v)).collect(),
+                Err(_) => r.as_array().iter().map(|&v| f64::from(v)).collect(),
+            }
+        } else {
+            let a: PyArrayLike2<'py, f64, AllowTypeChange> = actions.extract().map_err(|_| {
+                PyValueError::new_err(format!("`actions` must be an array of shape ({n}, {dim})"))
+            })?;
+            let v = a.as_array();
+            check_shape(v.shape(), n, dim)?;
+            v.iter().copied().collect()
+        };
+        if let Some(p) = acts.iter().position(|v| v.is_nan()) {
+            self.resets.iter_mut().for_each(|r| *r = None);
+            return Err(PyValueError::new_err(format!(
+                "`actions`[{}, {}] is NaN",
+                p / dim,
+                p % dim
+            )));
+        }
+        self.run(py, &acts)?;
+        outcome_arrays(py, &self.out)
+    }
+
+    /// Number of environments.
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.envs.len()
+    }
+
+    /// Current 13-value states, shape (N, 13).
+    #[getter]
+    fn states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let v: Vec<f64> = self
+            .envs
+            .iter()
+            .flat_map(|e| e.state().iter().copied())
+            .collect();
+        Ok(PyArray1::from_vec(py, v).reshape([self.envs.len(), 13])?)
+    }
+}
+
+fn check_shape(shape: &[usize], n: usize, dim: usize) -> PyResult<()> {
+    if shape != [n, dim] {
+        return Err(PyValueError::new_err(format!(
+            "`actions` must have shape ({n}, {dim}), got {shape:?}"
+        )));
+    }
+    Ok(())
+}
+
+impl PySurveyEnvBatch {
+    fn run(&mut self, py: Python<'_>, acts: &[f64]) -> PyResult<()> {
+        let dim = self.envs[0].action_dim();
+        let zeros;
+        let acts = if acts.is_empty() {
+            zeros = vec![0.0; self.envs.len() * dim];
+            &zeros[..]
+        } else {
+            acts
+        };
+        let (envs, resets, out) = (&mut self.envs, &self.resets, &mut self.out);
+        let r = if envs.len() >= 64 {
+            py.detach(|| step_many(envs, acts, resets, out))
+        } else {
+            step_many(envs, acts, resets, out)
+        };
+        self.resets.iter_mut().for_each(|r| *r = None);
+        r.map_err(|e| BindError(e).into())
+    }
+}
