@@ -478,7 +478,7 @@ impl PySurveyEnvBatch {
             .iter()
             .flat_map(|e| e.state().iter().copied())
             .collect();
-        Ok(PyArray1::from_vec(py, v).reshape([self.envs.len(), 13])?)
+        PyArray1::from_vec(py, v).reshape([self.envs.len(), 13])
     }
 }
 

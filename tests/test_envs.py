@@ -59,7 +59,7 @@ def test_random_rollouts_stay_in_the_box(mode: str) -> None:
 def test_seeded_resets_are_reproducible() -> None:
     def roll(seed: int) -> tuple[np.ndarray, list[float]]:
         env = gym.make(ENV_ID, gusts="light", wind_mps=3.0)
-        obs0, info = env.reset(seed=seed)
+        obs0, _ = env.reset(seed=seed)
         rng = np.random.default_rng(0)
         rs = [env.step(rng.uniform(-0.2, 0.2, 2).astype(np.float32))[1] for _ in range(200)]
         return np.concatenate([obs0, env.unwrapped.state]), rs
@@ -75,14 +75,14 @@ def test_seeded_resets_are_reproducible() -> None:
 def test_hard_over_rudder_terminates() -> None:
     env = gym.make(ENV_ID, plan="rectangle")
     env.reset(seed=0)
-    for k in range(5000):
+    for _ in range(5000):
         _, r, term, trunc, info = env.step(np.array([0.0, 1.0], np.float32))
         if term:
             break
     assert term and not trunc
     assert info["failure"] in ("tube", "bank", "stall", "altitude", "airspeed")
     assert r < 0.0  # failure penalty
-    assert k * env.unwrapped.agent_dt < 60.0
+    assert env.unwrapped.time < 60.0
 
 
 def test_tube_and_time_limits() -> None:

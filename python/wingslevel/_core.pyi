@@ -12,6 +12,8 @@ __all__ = [
     "LinearModel",
     "Plan",
     "Simulator",
+    "SurveyEnvBatch",
+    "SurveyEnvCore",
     "Trim",
     "Wind",
     "autopilot_spec",
@@ -290,3 +292,51 @@ class Simulator:
 def run_batch(
     simulators: list[Simulator], duration: float, until_plan_end: bool = True, record_every: int = 1
 ) -> list[dict[str, Any]]: ...
+
+_F32 = npt.NDArray[np.float32]
+
+@final
+class SurveyEnvCore:
+    def __new__(
+        cls,
+        aircraft: Aircraft,
+        autopilot: AutopilotSpec,
+        plan: Plan,
+        wind: Wind | None = None,
+        dt: float = 0.01,
+        options: dict[str, Any] | None = None,
+    ) -> SurveyEnvCore: ...
+    def reset(
+        self, gust_seed: int, noise: tuple[float, float, float]
+    ) -> tuple[_F32, dict[str, Any]]: ...
+    def step(self, action: Any) -> tuple[_F32, float, bool, bool, dict[str, Any]]: ...
+    @property
+    def obs_low(self) -> _F32: ...
+    @property
+    def obs_high(self) -> _F32: ...
+    @property
+    def action_dim(self) -> int: ...
+    @property
+    def max_steps(self) -> int: ...
+    @property
+    def agent_dt(self) -> float: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def state(self) -> _F: ...
+    @property
+    def last_inputs(self) -> tuple[float, float, float, float] | None: ...
+    @staticmethod
+    def obs_names() -> list[str]: ...
+
+@final
+class SurveyEnvBatch:
+    def __new__(cls, template: SurveyEnvCore, num_envs: int) -> SurveyEnvBatch: ...
+    def reset(self, gust_seeds: list[int], noise: _ArrayLike) -> tuple[npt.NDArray[Any], ...]: ...
+    def step(
+        self, actions: Any, reset_index: list[int], gust_seeds: list[int], noise: _ArrayLike
+    ) -> tuple[npt.NDArray[Any], ...]: ...
+    @property
+    def num_envs(self) -> int: ...
+    @property
+    def states(self) -> _F: ...

@@ -18,7 +18,14 @@ from wingslevel.envs._options import FAILURE_NAMES, KIND_NAMES, OBS_NAMES
 from wingslevel.envs.survey import ImageSurveyEnv
 from wingslevel.envs.vector import ImageSurveyVectorEnv
 
-__all__ = ["ENV_ID", "FAILURE_NAMES", "KIND_NAMES", "OBS_NAMES", "ImageSurveyEnv", "ImageSurveyVectorEnv"]
+__all__ = [
+    "ENV_ID",
+    "FAILURE_NAMES",
+    "KIND_NAMES",
+    "OBS_NAMES",
+    "ImageSurveyEnv",
+    "ImageSurveyVectorEnv",
+]
 
 #: Registered environment id.
 ENV_ID = "wingslevel/ImageSurvey-v0"

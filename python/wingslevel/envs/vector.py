@@ -20,7 +20,15 @@ __all__ = ["ImageSurveyVectorEnv"]
 
 _KINDS = np.array(KIND_NAMES, dtype=object)
 _FAILURES = np.array(FAILURE_NAMES, dtype=object)
-_INFO_KEYS = ("time", "lateral_error", "image_error", "segment", "segment_kind", "failure", "gust_seed")
+_INFO_KEYS = (
+    "time",
+    "lateral_error",
+    "image_error",
+    "segment",
+    "segment_kind",
+    "failure",
+    "gust_seed",
+)
 
 
 class ImageSurveyVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[np.float32], Any]):
@@ -67,7 +75,11 @@ class ImageSurveyVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[np.flo
         render_mode: str | None = None,
         **task: Any,
     ) -> None:
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+        if (
+            isinstance(num_envs, bool)
+            or not isinstance(num_envs, (int, np.integer))
+            or num_envs < 1
+        ):
             raise ValueError(f"`num_envs` must be an integer >= 1, got {num_envs!r}")
         if render_mode is not None:
             raise ValueError(f"`render_mode` must be None (no rendering), got {render_mode!r}")
@@ -76,9 +88,7 @@ class ImageSurveyVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[np.flo
         self.num_envs = int(num_envs)
         self._batch = _core.SurveyEnvBatch(core, self.num_envs)
         self.single_observation_space = spaces.Box(core.obs_low, core.obs_high, dtype=np.float32)
-        self.single_action_space = spaces.Box(
-            -1.0, 1.0, shape=(core.action_dim,), dtype=np.float32
-        )
+        self.single_action_space = spaces.Box(-1.0, 1.0, shape=(core.action_dim,), dtype=np.float32)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.agent_dt: float = core.agent_dt
