@@ -115,7 +115,9 @@ def test_plot_and_progress_bar(aerosonde: wl.Aircraft, capsys) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    sims = [wl.Simulator(aerosonde, wl.autopilots.ratc(), wl.plans.circle(), seed=s) for s in (1, 2)]
+    sims = [
+        wl.Simulator(aerosonde, wl.autopilots.ratc(), wl.plans.circle(), seed=s) for s in (1, 2)
+    ]
     rs = wl.run_batch(sims, 20.0, progress=True)
     assert "flights" in capsys.readouterr().err
     fig = rs[0].plot()
