@@ -2,13 +2,15 @@
 //! wind -> RK4 -> errors, all in Rust, with time histories recorded as columns.
 
 use crate::autopilot::{Autopilot, Measured};
-use crate::dynamics::Dynamics;
+use crate::dynamics::{AirData, Dynamics};
 use crate::error::{Error, Result};
-use crate::guidance::{Follower, PathManager, SegmentKind, lateral_error};
+use crate::guidance::line::LineFrame;
+use crate::guidance::orbit::orbit_course_command_d;
+use crate::guidance::{Follower, Path, PathManager, SegmentKind};
 use crate::state::{self, Inputs, State};
 use crate::trim::trim;
 use crate::wind::WindModel;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
 /// Numeric code of a segment kind in recorded histories: line 0, fillet 1, orbit 2.
@@ -163,6 +165,86 @@ pub struct Simulator {
     x: State,
     t: f64,
     last: Option<StepRecord>,
+    /// Derived quantities of `x` (see [`Cache`]); `None` after a reset.
+    cache: Option<Cache>,
+    guide: GuideCache,
+}
+
+/// Guidance quantities kept between steps.
+#[derive(Debug, Clone, Copy, Default)]
+struct GuideCache {
+    /// The frame of the line segment of this index (segments never change).
+    line: Option<(usize, LineFrame)>,
+    /// Horizontal distance from the current position to the centre of the orbit segment
+    /// of this index (set by the error at the end of a step).
+    orbit_d: Option<(usize, f64)>,
+}
+
+/// What the end of a step knows about the new state, for the next step: the attitude and
+/// course (functions of the state alone) and the air data in the wind of that step.
+#[derive(Debug, Clone, Copy)]
+struct Cache {
+    kin: Kinematics,
+    air: AirData,
+    wind: Vector3<f64>,
+}
+
+/// Euler angles and course over ground of a state: exactly the arithmetic of
+/// [`Measured::from_state`], with the rotation passed in.
+#[derive(Debug, Clone, Copy)]
+struct Kinematics {
+    phi: f64,
+    theta: f64,
+    psi: f64,
+    chi: f64,
+    vg: f64,
+}
+
+impl Kinematics {
+    #[inline]
+    fn of(x: &State, r_bi: &Matrix3<f64>) -> Self {
+        let (phi, theta, psi) = state::euler(x);
+        let v = r_bi * Vector3::new(x[state::U], x[state::V], x[state::W]);
+        Kinematics {
+            phi,
+            theta,
+            psi,
+            chi: v.y.atan2(v.x),
+            vg: (v.x * v.x + v.y * v.y).sqrt(),
+        }
+    }
+
+    /// The measurements of [`Measured::from_state`]`(x, air)`.
+    #[inline]
+    fn measured(&self, x: &State, air: &AirData) -> Measured {
+        Measured {
+            phi: self.phi,
+            theta: self.theta,
+            psi: self.psi,
+            p: x[state::P],
+            q: x[state::Q],
+            r: x[state::R],
+            va: air.va,
+            beta: air.beta,
+            chi: self.chi,
+            vg: self.vg,
+            h: -x[state::PD],
+        }
+    }
+}
+
+/// [`Dynamics::air_data`] with the rotation body to NED of `x` already formed.
+#[inline]
+fn air_data_r(x: &State, r_bi: &Matrix3<f64>, wind_ned: &Vector3<f64>) -> AirData {
+    let uvw = Vector3::new(x[state::U], x[state::V], x[state::W]);
+    AirData::from_body_air_velocity(uvw - r_bi.transpose() * wind_ned)
+}
+
+#[inline]
+fn same_bits(a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
+    a.iter()
+        .zip(b.iter())
+        .all(|(p, q)| p.to_bits() == q.to_bits())
 }
 
 impl Simulator {
@@ -188,6 +270,8 @@ impl Simulator {
             x: x0,
             t: 0.0,
             last: None,
+            cache: None,
+            guide: GuideCache::default(),
         };
         s.reset(seed, None)?;
         Ok(s)
@@ -209,6 +293,8 @@ impl Simulator {
         };
         self.t = 0.0;
         self.last = None;
+        self.cache = None;
+        self.guide = GuideCache::default();
         Ok(())
     }
 
@@ -251,12 +337,46 @@ impl Simulator {
         let dt = self.dynamics.dt();
         let pos = Vector3::new(self.x[state::PN], self.x[state::PE], self.x[state::PD]);
         let cmd = self.manager.update(&pos);
+        // What depends on the state alone (attitude, course) was worked out at the end of
+        // the previous step for the same state; so were the air data in that step's wind,
+        // reused when this step's wind is bitwise the same (always, without gusts).
         let r_bi = state::rotation_body_to_ned(&self.x);
-        let air_prev = self.dynamics.air_data(&self.x, &self.wind.steady_ned);
-        let wind = self.wind.sample(&r_bi, air_prev.va, dt);
-        let air = self.dynamics.air_data(&self.x, &wind);
-        let m = Measured::from_state(&self.x, &air);
-        let chi_c = self.follower.course_command(&cmd, &pos, m.chi);
+        let uvw = Vector3::new(self.x[state::U], self.x[state::V], self.x[state::W]);
+        let wind = if self.wind.gusts.is_some() {
+            // The gust filters need only the airspeed in the steady wind.
+            let va_steady = (uvw - r_bi.transpose() * self.wind.steady_ned).norm();
+            self.wind.sample(&r_bi, va_steady, dt)
+        } else {
+            self.wind.steady_ned
+        };
+        let (kin, air) = match &self.cache {
+            Some(c) if same_bits(&c.wind, &wind) => (c.kin, c.air),
+            Some(c) => (c.kin, air_data_r(&self.x, &r_bi, &wind)),
+            None => (
+                Kinematics::of(&self.x, &r_bi),
+                air_data_r(&self.x, &r_bi, &wind),
+            ),
+        };
+        let m = kin.measured(&self.x, &air);
+        // `Follower::course_command`, with the line frame formed once per segment and the
+        // orbit distance of this position kept from the previous step's error.
+        let f = self.follower;
+        let chi_c = match cmd.path {
+            Path::Line { origin, dir } => self
+                .line_frame(cmd.index, &dir)
+                .course_command(&origin, &pos, m.chi, f.chi_inf, f.k_path),
+            Path::Orbit {
+                center,
+                radius,
+                lambda,
+            } => {
+                let d = match self.guide.orbit_d {
+                    Some((i, d)) if i == cmd.index => d,
+                    _ => (pos.x - center.x).hypot(pos.y - center.y),
+                };
+                orbit_course_command_d(&center, radius, lambda, &pos, d, m.chi, f.k_orbit)
+            }
+        };
         let out = self.autopilot.update(chi_c, cmd.h_c, cmd.va_c, &m, dt);
         let inputs = match override_inputs {
             Some(f) => f(&out.inputs),
@@ -265,24 +385,45 @@ impl Simulator {
         let next = self.dynamics.step(&self.x, &inputs, &wind);
         self.t += dt;
         if !next.iter().all(|v| v.is_finite()) {
+            self.cache = None;
+            self.guide = GuideCache::default();
             return Err(Error::Diverged {
                 time_s: self.t,
                 reason: "non-finite state".into(),
             });
         }
         self.x = next;
-        let air1 = self.dynamics.air_data(&self.x, &wind);
-        let m1 = Measured::from_state(&self.x, &air1);
+        let r1 = state::rotation_body_to_ned(&self.x);
+        let air1 = air_data_r(&self.x, &r1, &wind);
+        let kin1 = Kinematics::of(&self.x, &r1);
+        self.cache = Some(Cache {
+            kin: kin1,
+            air: air1,
+            wind,
+        });
         let pos1 = Vector3::new(self.x[state::PN], self.x[state::PE], self.x[state::PD]);
+        // `guidance::lateral_error(&cmd.path, &pos1)`, keeping the orbit distance.
+        let lateral_error = match cmd.path {
+            Path::Line { origin, dir } => self.line_frame(cmd.index, &dir).errors(&origin, &pos1).1,
+            Path::Orbit {
+                center,
+                radius,
+                lambda,
+            } => {
+                let d1 = (pos1.x - center.x).hypot(pos1.y - center.y);
+                self.guide.orbit_d = Some((cmd.index, d1));
+                lambda * (radius - d1)
+            }
+        };
         let rec = StepRecord {
             t: self.t,
             state: self.x,
             inputs,
-            euler: [m1.phi, m1.theta, m1.psi],
+            euler: [kin1.phi, kin1.theta, kin1.psi],
             va: air1.va,
             alpha: air1.alpha,
             beta: air1.beta,
-            chi: m1.chi,
+            chi: kin1.chi,
             chi_c: out.chi_c,
             phi_c: out.phi_c,
             psi_c: out.psi_c,
@@ -291,11 +432,24 @@ impl Simulator {
             va_c: cmd.va_c,
             segment: cmd.index,
             kind: kind_code(cmd.kind),
-            lateral_error: lateral_error(&cmd.path, &pos1),
+            lateral_error,
             wind_ned: wind,
         };
         self.last = Some(rec);
         Ok(rec)
+    }
+
+    /// The frame of the line segment `index` (direction `dir`), formed on its first step.
+    #[inline]
+    fn line_frame(&mut self, index: usize, dir: &Vector3<f64>) -> LineFrame {
+        match self.guide.line {
+            Some((i, f)) if i == index => f,
+            _ => {
+                let f = LineFrame::new(dir);
+                self.guide.line = Some((index, f));
+                f
+            }
+        }
     }
 
     /// One step with the autopilot's inputs.

@@ -203,7 +203,14 @@ pub fn validate_state(x: &State) -> Result<()> {
 #[inline]
 pub fn wrap_pi(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    let mut w = a.rem_euclid(TAU);
+    // For |a| < 2 pi, `a % TAU` is `a` exactly, so `rem_euclid` reduces to the one
+    // conditional addition below: the same result bit for bit without the `fmod` call
+    // (the common case: differences of angles already in (-pi, pi]).
+    let mut w = if a.abs() < TAU {
+        if a < 0.0 { a + TAU } else { a }
+    } else {
+        a.rem_euclid(TAU)
+    };
     if w > PI {
         w -= TAU;
     }
@@ -259,6 +266,46 @@ mod tests {
         // nalgebra's quaternion agrees with the hand-written matrix (scalar-first order)
         let q = quat_of(&x);
         assert!((q.to_rotation_matrix().into_inner() - expect).abs().max() < 1e-14);
+    }
+
+    #[test]
+    fn wrap_fast_path_matches_rem_euclid_bitwise() {
+        use std::f64::consts::{PI, TAU};
+        let slow = |a: f64| {
+            let mut w = a.rem_euclid(TAU);
+            if w > PI {
+                w -= TAU;
+            }
+            w
+        };
+        let mut v = vec![
+            0.0,
+            -0.0,
+            1e-300,
+            -1e-300,
+            -1e-17,
+            PI,
+            -PI,
+            TAU,
+            -TAU,
+            f64::NAN,
+            f64::INFINITY,
+        ];
+        v.extend([TAU, PI, 1.0].iter().flat_map(|&x| {
+            let up = f64::from_bits(x.to_bits() + 1);
+            let dn = f64::from_bits(x.to_bits() - 1);
+            [up, dn, -up, -dn]
+        }));
+        let mut s = 0x2545_f491_4f6c_dd1d_u64;
+        for _ in 0..100_000 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            v.push((s as f64 / u64::MAX as f64 - 0.5) * 30.0);
+        }
+        for a in v {
+            assert_eq!(wrap_pi(a).to_bits(), slow(a).to_bits(), "{a:e}");
+        }
     }
 
     #[test]

@@ -11,11 +11,50 @@ use std::f64::consts::FRAC_2_PI;
 /// right** of the direction of travel and its magnitude is the distance to the line.
 #[inline]
 pub fn line_errors(origin: &Vector3<f64>, dir: &Vector3<f64>, pos: &Vector3<f64>) -> (f64, f64) {
-    let chi_q = dir.y.atan2(dir.x);
-    let (s, c) = chi_q.sin_cos();
-    let dn = pos.x - origin.x;
-    let de = pos.y - origin.y;
-    (c * dn + s * de, -s * dn + c * de)
+    LineFrame::new(dir).errors(origin, pos)
+}
+
+/// The course of a line direction and its sine and cosine, formed once per segment so
+/// the follower and the error need no `atan2` or `sin_cos` per step. [`line_errors`] and
+/// [`line_course_command`] are these methods with a frame made on the spot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LineFrame {
+    chi_q: f64,
+    sin: f64,
+    cos: f64,
+}
+
+impl LineFrame {
+    #[inline]
+    pub(crate) fn new(dir: &Vector3<f64>) -> Self {
+        let chi_q = dir.y.atan2(dir.x);
+        let (sin, cos) = chi_q.sin_cos();
+        LineFrame { chi_q, sin, cos }
+    }
+
+    /// `(e_px, e_py)` of [`line_errors`].
+    #[inline]
+    pub(crate) fn errors(&self, origin: &Vector3<f64>, pos: &Vector3<f64>) -> (f64, f64) {
+        let (s, c) = (self.sin, self.cos);
+        let dn = pos.x - origin.x;
+        let de = pos.y - origin.y;
+        (c * dn + s * de, -s * dn + c * de)
+    }
+
+    /// The course command of [`line_course_command`].
+    #[inline]
+    pub(crate) fn course_command(
+        &self,
+        origin: &Vector3<f64>,
+        pos: &Vector3<f64>,
+        chi: f64,
+        chi_inf: f64,
+        k_path: f64,
+    ) -> f64 {
+        let chi_q = chi + crate::state::wrap_pi(self.chi_q - chi);
+        let (_, e_py) = self.errors(origin, pos);
+        chi_q - chi_inf * FRAC_2_PI * (k_path * e_py).atan()
+    }
 }
 
 /// Course command of the line follower:
@@ -30,9 +69,7 @@ pub fn line_course_command(
     chi_inf: f64,
     k_path: f64,
 ) -> f64 {
-    let chi_q = chi + crate::state::wrap_pi(dir.y.atan2(dir.x) - chi);
-    let (_, e_py) = line_errors(origin, dir, pos);
-    chi_q - chi_inf * FRAC_2_PI * (k_path * e_py).atan()
+    LineFrame::new(dir).course_command(origin, pos, chi, chi_inf, k_path)
 }
 
 #[cfg(test)]

@@ -25,9 +25,24 @@ pub fn orbit_course_command(
     chi: f64,
     k_orbit: f64,
 ) -> f64 {
+    let d = (pos.x - center.x).hypot(pos.y - center.y);
+    orbit_course_command_d(center, radius, lambda, pos, d, chi, k_orbit)
+}
+
+/// [`orbit_course_command`] with the horizontal distance `d` from `pos` to the centre
+/// already known (`(pos.x - center.x).hypot(pos.y - center.y)`).
+#[inline]
+pub(crate) fn orbit_course_command_d(
+    center: &Vector3<f64>,
+    radius: f64,
+    lambda: f64,
+    pos: &Vector3<f64>,
+    d: f64,
+    chi: f64,
+    k_orbit: f64,
+) -> f64 {
     let dn = pos.x - center.x;
     let de = pos.y - center.y;
-    let d = dn.hypot(de);
     let gamma = chi + crate::state::wrap_pi(de.atan2(dn) - chi);
     gamma + lambda * (FRAC_PI_2 + (k_orbit * (d - radius) / radius).atan())
 }
