@@ -123,3 +123,19 @@ def test_plot_and_progress_bar(aerosonde: wl.Aircraft, capsys) -> None:
     fig = rs[0].plot()
     assert len(fig.axes) == 7
     plt.close(fig)
+
+
+def test_course_compensation_removes_most_of_ratcs_standing_offset(aerosonde: wl.Aircraft) -> None:
+    # The paper's RATC commands psi_c = chi_c; course = heading + sideslip (+ crab), so in the
+    # orbit it settles outside the circle. Commanding psi_c = chi_c - (chi - psi) removes
+    # the measured difference: the spread and the mean offset must both shrink a lot.
+    plan = wl.plans.circle()
+    wind = wl.Wind(WIND, "light", seed=1)
+    plain = wl.Simulator(aerosonde, wl.autopilots.ratc(), plan, wind).run()
+    comp = wl.Simulator(aerosonde, wl.autopilots.ratc(course_compensation=True), plan, wind).run()
+    p = plain.stats(convention="right").set_index("segment").loc["whole"]
+    c = comp.stats(convention="right").set_index("segment").loc["whole"]
+    assert comp.end == "plan_finished"
+    assert abs(c.lat_mean_m) < 0.6 * abs(p.lat_mean_m), (p.lat_mean_m, c.lat_mean_m)
+    assert c.lat_std_m < 0.5 * p.lat_std_m, (p.lat_std_m, c.lat_std_m)
+    assert c.roll_rms_deg < 5.0  # still wings level

@@ -29,6 +29,7 @@ def blended(
     slew_rate_deg_s: float | None = None,
     slew_tau_s: float = 0.0,
     roll_ki: float = 0.0,
+    course_compensation: bool = False,
     gains: Mapping[str, float] | None = None,
     name: str | None = None,
 ) -> AutopilotSpec:
@@ -58,6 +59,10 @@ def blended(
         Optional first-order attenuation of course steps, s (0 = off).
     roll_ki : float
         Optional roll integral gain (0 = the paper's PD).
+    course_compensation : bool
+        Command the rudder heading loop with ``psi_c = chi_c - (chi - psi)`` instead of the
+        paper's ``psi_c = chi_c``: removes RATC's steady offset from sideslip in turns and
+        crab in crosswind (an option beyond the paper).
     gains : mapping, optional
         Explicit gains (names as in ``spec.gains(aircraft)``); loops not named are zero.
     name : str, optional
@@ -82,6 +87,7 @@ def blended(
         slew_rate=None if slew_rate_deg_s is None else math.radians(slew_rate_deg_s),
         slew_tau=slew_tau_s,
         roll_ki=roll_ki,
+        course_compensation=course_compensation,
         gains=None if gains is None else {str(k): float(v) for k, v in gains.items()},
         name=name,
     )

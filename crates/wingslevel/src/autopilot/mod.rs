@@ -54,6 +54,12 @@ pub struct AutopilotConfig {
     pub theta_max: f64,
     /// Course-command slewing, if on.
     pub slew: Option<SlewConfig>,
+    /// Heading command of the rudder loop: `false` (the paper's eq:gen81) commands
+    /// `psi_c = chi_c`, so RATC carries a steady offset wherever course and heading differ
+    /// (sideslip in turns, crab in a crosswind); `true` commands
+    /// `psi_c = chi_c - (chi - psi)`, removing the measured course-heading difference (an
+    /// option beyond the paper, see physics.md's design notes).
+    pub course_compensation: bool,
 }
 
 impl AutopilotConfig {
@@ -65,6 +71,7 @@ impl AutopilotConfig {
             phi_max: 45f64.to_radians(),
             theta_max: 20f64.to_radians(),
             slew: None,
+            course_compensation: false,
         }
     }
 
@@ -318,7 +325,11 @@ impl Autopilot {
         );
 
         // Rudder: heading PD share plus the AOTC rudder share.
-        let psi_c = chi_s;
+        let psi_c = if self.cfg.course_compensation {
+            wrap_pi(chi_s - wrap_pi(m.chi - m.psi))
+        } else {
+            chi_s
+        };
         let r_ratc = if kappa > 0.0 {
             g.heading_kp * wrap_pi(psi_c - m.psi) - g.heading_kd * m.r
         } else {
