@@ -40,6 +40,13 @@ def _parser() -> argparse.ArgumentParser:
         help="override a servo function, e.g. 4=rudder (repeatable)",
     )
     p.add_argument("--throw", type=float, default=None, help="surface throw in degrees at full PWM")
+    p.add_argument(
+        "--beta",
+        choices=("auto", "on", "off"),
+        default="auto",
+        help="yaw: add the sideslip term (and p, aileron) when the log has AOA_SSA / AOA "
+        "(auto: when it identifies; default)",
+    )
     p.add_argument("--plot", type=Path, default=None, help="write a fit plot (PNG) here")
     return p
 
@@ -100,10 +107,21 @@ def main(argv: list[str] | None = None) -> int:
     for w in caught:
         print(f"warning: {w.message}", file=out)
     axes = ("yaw", "roll") if args.axis == "both" else (args.axis,)
-    results = [fit_log(log, ax, modes=tuple(args.mode) if args.mode else None) for ax in axes]
+    beta = {"auto": "auto", "on": True, "off": False}[args.beta]
+    results = [
+        fit_log(
+            log,
+            ax,
+            modes=tuple(args.mode) if args.mode else None,
+            beta=beta if ax == "yaw" else None,
+        )
+        for ax in axes
+    ]
     status = 0
     for r in results:
         print(r.summary(), file=out)
+        kind = "sideslip-augmented" if r.augmented else "eq:gen51 (no sideslip term)"
+        print(f"  fitted model: {kind}", file=out)
         if not r.identifiable:
             status = 2
             print(f"  {r.axis}: not identifiable from this log; no gains.", file=out)

@@ -32,11 +32,38 @@ input is collinear with the other surface (``|corr| > 0.9`` or VIF > 10, e.g. th
 mixing aileron into rudder: the yaw due to aileron would be credited to the rudder); too
 few samples; or a coefficient's 95 % interval is wider than +-50 % of its value.
 :meth:`FitResult.require` raises :class:`IdentifiabilityError` instead.
+
+Sideslip-augmented model (optional)
+-----------------------------------
+eq:gen51 lumps into ``d`` the terms ``(1/2) rho Va^2 S b (C_r_beta beta + C_r_p b p/(2Va)
++ C_r_delta_a delta_a)``. The rudder's side force makes sideslip, so the weathercock term
+correlates with the rudder and biases ``a1`` (see ``tests/logs/test_nonlinear_synthetic.py``).
+When the log carries sideslip (AOA_SSA / DataFlash AOA) the yaw fit can regress it out::
+
+    psi_ddot = -a1 psi_dot + a2 delta_r + c_beta beta [+ c_p p + c_da delta_a] + d
+
+with ``c_beta = (1/2) rho Va^2 S b C_r_beta``. ``beta`` alone is not enough: at the
+frequencies where sideslip is measurable the roll rate (driven by the rudder through
+``C_ell_beta beta``) and the aileron feedback that holds the wings level carry
+``C_r_p p`` and ``C_r_delta_a delta_a`` terms of the same size, so by default (``cross=
+"auto"``) they come in with ``beta``: that is the whole yaw-moment equation of the linear
+model. The roll fit can take ``c_beta beta + c_r r + c_dr delta_r`` likewise (off by
+default). ``beta="auto"`` (the yaw default) uses the sideslip only when it is excited (its
+state-variable-filtered standard deviation at least 5x that of its white-noise floor
+filtered alike), not collinear with the other regressors (VIF <= 10) and ``c_beta`` is
+determined (95 % interval within +-50 %); otherwise it fits eq:gen51 and says why in
+:attr:`FitResult.notes`. ``beta=True`` insists, and those failures refuse the fit.
+High-frequency rudder excitation (above the dutch roll) makes sideslip only through the
+side force, ``beta ~ Y_dr delta_r / (j omega Va)``: hundredths of a degree, in phase with
+``r`` (the very collinearity that biases ``a1``), and below any sideslip sensor; such a
+log gives the base model under ``"auto"``. Excitation through the dutch roll (0.2-8 Hz)
+makes degrees of sideslip, and the augmented fit then recovers ``a_psi1``.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
 
@@ -109,6 +136,28 @@ class FitResult:
     reasons: list[str] = field(default_factory=list)
     raw: dict[str, float] = field(default_factory=dict)
     diagnostics: dict[str, float] = field(default_factory=dict)
+    model: str = ""
+    terms: dict[str, float] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def augmented(self) -> bool:
+        """Whether the sideslip term is in the fitted model."""
+        return "c_beta" in self.raw
+
+    def sideslip_derivative(
+        self, *, rho: float, va: float, s: float, b: float
+    ) -> tuple[float, tuple[float, float]]:
+        """``C_r_beta`` (yaw) or ``C_p_beta`` (roll) implied by ``c_beta``, with its 95 % CI.
+
+        ``c_beta / ((1/2) rho Va^2 S b)``; NaN when the sideslip term was not fitted or
+        the fit is not identifiable.
+        """
+        nan = float("nan")
+        qsb = 0.5 * rho * va * va * s * b
+        cb = self.terms.get("c_beta", nan)
+        lo, hi = self.ci.get("c_beta", (nan, nan))
+        return cb / qsb, (lo / qsb, hi / qsb)
 
     def require(self) -> FitResult:
         """Return self, or raise :class:`IdentifiabilityError` listing the reasons."""
@@ -125,16 +174,16 @@ class FitResult:
 
     def summary(self) -> str:
         """Human-readable multi-line summary."""
-        sym = "psi" if self.axis == "yaw" else "phi"
-        u = "delta_r" if self.axis == "yaw" else "delta_a"
-        lines = [f"{self.axis} model: {sym}_ddot = -a1 {sym}_dot + a2 {u} + d"]
+        model = self.model or _model_string(self.axis, ())
+        lines = [f"{self.axis} model: {model}"]
         lines.append(
             f"  samples {self.n} at {self.fs_hz:.1f} Hz; filter lam {self.diagnostics.get('lam', float('nan')):.1f} rad/s"
         )
         if self.identifiable:
-            for k in ("a1", "a2", "d"):
-                lo, hi = self.ci[k]
-                lines.append(f"  {k} = {getattr(self, k):+.5g}   95% CI [{lo:+.5g}, {hi:+.5g}]")
+            for k in ("a1", "a2", *self.terms, "d"):
+                lo, hi = self.ci.get(k, (float("nan"), float("nan")))
+                v = self.terms[k] if k in self.terms else getattr(self, k)
+                lines.append(f"  {k} = {v:+.5g}   95% CI [{lo:+.5g}, {hi:+.5g}]")
         else:
             lines.append("  NOT IDENTIFIABLE:")
             lines.extend(f"    - {r}" for r in self.reasons)
@@ -161,6 +210,16 @@ class FitResult:
                 dg.get("cond", float("nan")),
             )
         )
+        if "snr_beta" in dg:
+            lines.append(
+                "  sideslip: filtered SNR {:.1f}; VIF rate {:.1f}, input {:.1f}, beta {:.1f}".format(
+                    dg["snr_beta"],
+                    dg.get("vif_rate", float("nan")),
+                    dg.get("vif_u", float("nan")),
+                    dg.get("vif_beta", float("nan")),
+                )
+            )
+        lines.extend(f"  note: {n}" for n in self.notes)
         return "\n".join(lines)
 
 
@@ -301,6 +360,23 @@ def _vif(cols: list[np.ndarray]) -> list[float]:
     return out
 
 
+_TERMS = {
+    # name, symbol of the regressor in the model string
+    "yaw": (("c_beta", "beta"), ("c_p", "p"), ("c_da", "delta_a")),
+    "roll": (("c_beta", "beta"), ("c_r", "r"), ("c_dr", "delta_r")),
+}
+
+BetaMode = Literal["auto"] | bool
+
+
+def _model_string(axis: Axis, terms: tuple[str, ...]) -> str:
+    sym = "psi" if axis == "yaw" else "phi"
+    u = "delta_r" if axis == "yaw" else "delta_a"
+    sym_of = dict(_TERMS[axis])
+    extra = "".join(f" + {k} {sym_of[k]}" for k in terms)
+    return f"{sym}_ddot = -a1 {sym}_dot + a2 {u}{extra} + d"
+
+
 def fit_axis(
     t: ArrayLike,
     rate: ArrayLike,
@@ -311,6 +387,10 @@ def fit_axis(
     groundspeed: ArrayLike | None = None,
     fs_hz: float | None = None,
     lam: float | None = None,
+    beta: ArrayLike | None = None,
+    other_rate: ArrayLike | None = None,
+    use_beta: BetaMode = "auto",
+    cross: BetaMode = "auto",
 ) -> FitResult:
     """Fit ``x' = -a1 x + a2 u + d`` for one axis (see the module notes for the method).
 
@@ -325,7 +405,8 @@ def fit_axis(
     axis : {"yaw", "roll"}
         Which model (labels and messages).
     other : array_like, optional
-        The other surface (aileron for yaw, rudder for roll), for the collinearity check.
+        The other surface (aileron for yaw, rudder for roll), for the collinearity check
+        (and a regressor of the augmented model).
     groundspeed : array_like, optional
         Groundspeed (m/s), for the ground check.
     fs_hz : float, optional
@@ -333,6 +414,17 @@ def fit_axis(
         (default: from the median step of ``t``).
     lam : float, optional
         SVF bandwidth in rad/s (default ``2 pi fs / 8``).
+    beta : array_like, optional
+        Sideslip (rad) on ``t``; NaN where not logged.
+    other_rate : array_like, optional
+        The other body rate (``p`` for yaw, ``r`` for roll), rad/s, for the augmented model.
+    use_beta : "auto" or bool
+        Add ``c_beta beta`` (module notes): ``"auto"`` when ``beta`` is given and identifies
+        (else the base model, with a note); ``True`` insists (a log without sideslip, or
+        sideslip that does not identify, is refused); ``False`` never.
+    cross : "auto" or bool
+        With the sideslip term, also add the other rate and the other surface (the rest
+        of ``d``); ``"auto"``: when they are given.
 
     Returns
     -------
@@ -341,16 +433,49 @@ def fit_axis(
     """
     if axis not in ("yaw", "roll"):
         raise ParameterError(f"axis must be 'yaw' or 'roll', got {axis!r}")
+    if use_beta not in ("auto", True, False) or cross not in ("auto", True, False):
+        raise ParameterError(
+            f"use_beta and cross must be 'auto', True or False, got {use_beta!r}, {cross!r}"
+        )
     t = np.asarray(t, dtype=float)
     x = np.asarray(rate, dtype=float)
     uu = np.asarray(u, dtype=float)
     oth = None if other is None else np.asarray(other, dtype=float)
     gs = None if groundspeed is None else np.asarray(groundspeed, dtype=float)
+    bet = None if beta is None else np.asarray(beta, dtype=float)
+    orate = None if other_rate is None else np.asarray(other_rate, dtype=float)
+    notes: list[str] = []
+    forced: list[str] = []  # reasons that refuse a fit with use_beta=True
+    if use_beta is True and (bet is None or not np.isfinite(bet).any()):
+        forced.append("sideslip term requested but the data have no sideslip (AOA_SSA / AOA)")
+    if bet is not None and use_beta is not False and not forced:
+        ok = np.isfinite(bet) & np.isfinite(t)
+        share = float(ok.mean()) if ok.size else 0.0
+        if share < 0.9:
+            msg = f"sideslip covers only {100 * share:.0f} % of the samples (need 90 %)"
+            (forced if use_beta is True else notes).append(msg + "; sideslip term not fitted")
+            bet = None
+    if bet is None or use_beta is False:
+        bet = None
+    want_cross = bet is not None and cross is not False
+    if want_cross and (orate is None or oth is None):
+        if cross is True:
+            forced.append(
+                f"cross terms requested but the data lack the {'p' if axis == 'yaw' else 'r'} "
+                "rate or the other surface"
+            )
+        want_cross = False
     good = np.isfinite(t) & np.isfinite(x) & np.isfinite(uu)
     if oth is not None:
         good &= np.isfinite(oth)
+    if bet is not None:
+        good &= np.isfinite(bet)
+    if want_cross and orate is not None:
+        good &= np.isfinite(orate)
     t, x, uu = t[good], x[good], uu[good]
     oth = None if oth is None else oth[good]
+    bet = None if bet is None else bet[good]
+    orate = None if orate is None or not want_cross else orate[good]
     reasons: list[str] = []
     u_name = "rudder" if axis == "yaw" else "aileron"
     o_name = "aileron" if axis == "yaw" else "rudder"
@@ -360,6 +485,8 @@ def fit_axis(
     order = np.argsort(t)
     t, x, uu = t[order], x[order], uu[order]
     oth = None if oth is None else oth[order]
+    bet = None if bet is None else bet[order]
+    orate = None if orate is None else orate[order]
     dt = np.diff(t)
     dt_med = float(np.median(dt[dt > 0])) if np.any(dt > 0) else nan
     fs_data = 1.0 / dt_med if dt_med > 0 else nan
@@ -379,18 +506,69 @@ def fit_axis(
     n = int(y.size)
     if n < MIN_SAMPLES:
         return _refused(axis, n, [f"record too short: {n} samples after the filter transient"])
-    theta, *_ = np.linalg.lstsq(X, y, rcond=None)
-    res = y - X @ theta
+    hac_lags = max(1, math.ceil(4.0 * fs_data / lam_v))
+
+    # optional regressors (filtered alike), inserted before the constant
+    names = [k for k, _ in _TERMS[axis]]
+    extra: dict[str, np.ndarray] = {}
+    diag_b: dict[str, float] = {}
+    if bet is not None:
+        fb = _svf(tg, np.interp(tg, t, bet), lam_v)[0][keep]
+        nb = _noise_floor(bet)
+        # white noise of variance nb^2 at fs_data leaves variance nb^2 lam / (4 fs) after F
+        nb_f = nb * math.sqrt(lam_v / (4.0 * fs_data))
+        snr_b = float(np.std(fb) / nb_f) if nb_f > 0 else (math.inf if np.std(fb) > 0 else 0.0)
+        diag_b.update(snr_beta=snr_b, std_beta=float(np.std(bet)), noise_beta=nb)
+        extra["c_beta"] = fb
+        if want_cross and orate is not None and og is not None:
+            extra[names[1]] = _svf(tg, np.interp(tg, t, orate), lam_v)[0][keep]
+            extra[names[2]] = _svf(tg, og, lam_v)[0][keep]
+
+    def regress(xm: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        th, *_ = np.linalg.lstsq(xm, y, rcond=None)
+        e = y - xm @ th
+        return th, e, 1.96 * np.sqrt(np.maximum(np.diag(_hac_cov(xm, e, hac_lags)), 0.0))
+
+    terms: tuple[str, ...] = ()
+    if extra:
+        Xa = np.column_stack([X[:, :2], *extra.values(), X[:, 2]])
+        th_a, _, half_a = regress(Xa)
+        vifs = _vif([Xa[:, j] for j in range(Xa.shape[1] - 1)])
+        vif_names = ["rate", "u", *("beta" if k == "c_beta" else k[2:] for k in extra)]
+        diag_b.update({f"vif_{nm}": v for nm, v in zip(vif_names, vifs, strict=True)})
+        problems = []
+        if not diag_b["snr_beta"] >= SNR_MIN:
+            problems.append(
+                f"sideslip not excited: filtered SNR {diag_b['snr_beta']:.1f} < {SNR_MIN:g} "
+                f"(std {math.degrees(diag_b['std_beta']):.3g} deg, noise "
+                f"{math.degrees(diag_b['noise_beta']):.3g} deg)"
+            )
+        worst = max(range(len(vifs)), key=lambda j: vifs[j])
+        if vifs[worst] > VIF_MAX:
+            problems.append(
+                f"augmented regressors collinear: VIF {vif_names[worst]} {vifs[worst]:.1f} "
+                f"> {VIF_MAX:g}"
+            )
+        cb, hb = float(th_a[2]), float(half_a[2])
+        if not (math.isfinite(hb) and hb <= REL_CI_MAX * abs(cb)):
+            problems.append(f"c_beta poorly determined: {cb:+.4g} +- {hb:.3g} (95 %)")
+        if problems and use_beta == "auto":
+            notes.append(
+                "sideslip logged but not used (" + "; ".join(problems) + "); fitted eq:gen51"
+            )
+        else:
+            forced.extend(problems)
+            terms = tuple(extra)
+            X = Xa
+    theta, res, half = regress(X)
     ss_tot = float(np.sum((y - y.mean()) ** 2))
     r2 = 1.0 - float(np.sum(res**2)) / ss_tot if ss_tot > 0 else nan
-    hac_lags = max(1, math.ceil(4.0 * fs_data / lam_v))
-    cov = _hac_cov(X, res, hac_lags)
-    se = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    half = 1.96 * se
     dec = max(1, math.ceil(3.0 * fs_data / lam_v))
     rd = res[::dec]
     lb_p = _ljung_box(rd, max(1, min(20, rd.size // 5)))
-    a1, a2, d = (float(v) for v in theta)
+    a1, a2, d = float(theta[0]), float(theta[1]), float(theta[-1])
+    term_vals = {k: float(theta[2 + j]) for j, k in enumerate(terms)}
+    term_half = {k: float(half[2 + j]) for j, k in enumerate(terms)}
     bw = abs(a1) / (2.0 * math.pi)
 
     # diagnostics
@@ -412,6 +590,7 @@ def fit_axis(
         "corr_other": nan,
         "vif_input": nan,
         "groundspeed_median": nan,
+        **diag_b,
     }
     if fs < MIN_RATE_HZ:
         reasons.append(f"sample rate {fs:.2f} Hz is below {MIN_RATE_HZ:g} Hz")
@@ -445,10 +624,14 @@ def fit_axis(
     for name, val, h in (("a1", a1, half[0]), ("a2", a2, half[1])):
         if not (math.isfinite(h) and abs(h) <= REL_CI_MAX * abs(val)):
             reasons.append(f"{name} poorly determined: {val:+.4g} +- {h:.3g} (95 %)")
+    reasons.extend(forced)
     ident = not reasons
+    keys = ("a1", "a2", *terms, "d")
+    vals = (a1, a2, *term_vals.values(), d)
+    halves = (half[0], half[1], *term_half.values(), half[-1])
     ci = {
         k: ((v - h, v + h) if ident else (nan, nan))
-        for k, v, h in zip(("a1", "a2", "d"), (a1, a2, d), half, strict=True)
+        for k, v, h in zip(keys, vals, halves, strict=True)
     }
     return FitResult(
         axis=axis,
@@ -464,8 +647,11 @@ def fit_axis(
         n=n,
         identifiable=ident,
         reasons=reasons,
-        raw={"a1": a1, "a2": a2, "d": d},
+        raw=dict(zip(keys, vals, strict=True)),
         diagnostics=diag,
+        model=_model_string(axis, terms),
+        terms={k: (v if ident else nan) for k, v in term_vals.items()},
+        notes=notes,
     )
 
 
@@ -494,11 +680,20 @@ _COLS = {
     "yaw": ("psi_dot", "rudder", "aileron"),
     "roll": ("phi_dot", "aileron", "rudder"),
 }
+_OTHER_RATE = {"yaw": "p", "roll": "r"}
+_BETA_DEFAULT: dict[str, BetaMode] = {"yaw": "auto", "roll": False}
 
 
-def _fit_frame(data: pd.DataFrame | FlightLog, axis: Axis, **kw: object) -> FitResult:
+def _fit_frame(
+    data: pd.DataFrame | FlightLog,
+    axis: Axis,
+    beta: BetaMode | None = None,
+    cross: BetaMode = "auto",
+    **kw: object,
+) -> FitResult:
+    mode = _BETA_DEFAULT[axis] if beta is None else beta
     if not isinstance(data, pd.DataFrame):
-        return fit_log(data, axis, **kw)  # type: ignore[arg-type]
+        return fit_log(data, axis, beta=mode, cross=cross, **kw)  # type: ignore[arg-type]
     rate_col, u_col, o_col = _COLS[axis]
     for c in (rate_col, u_col):
         if c not in data:
@@ -506,6 +701,7 @@ def _fit_frame(data: pd.DataFrame | FlightLog, axis: Axis, **kw: object) -> FitR
                 f"fit_{axis}: data needs a {c!r} column (has {list(data.columns)})"
             )
     t = data["t_s"].to_numpy() if "t_s" in data else data.index.to_numpy(dtype=float)
+    r_col = _OTHER_RATE[axis]
     return fit_axis(
         t,
         data[rate_col].to_numpy(),
@@ -513,44 +709,70 @@ def _fit_frame(data: pd.DataFrame | FlightLog, axis: Axis, **kw: object) -> FitR
         axis=axis,
         other=data[o_col].to_numpy() if o_col in data else None,
         groundspeed=data["groundspeed"].to_numpy() if "groundspeed" in data else None,
+        beta=data["beta"].to_numpy() if "beta" in data else None,
+        other_rate=data[r_col].to_numpy() if r_col in data else None,
+        use_beta=mode,
+        cross=cross,
         **kw,  # type: ignore[arg-type]
     )
 
 
-def fit_yaw(data: pd.DataFrame | FlightLog, **kw: object) -> FitResult:
-    """Fit ``psi_ddot = -a_psi1 psi_dot + a_psi2 delta_r + d``.
+def fit_yaw(
+    data: pd.DataFrame | FlightLog,
+    *,
+    beta: BetaMode = "auto",
+    cross: BetaMode = "auto",
+    **kw: object,
+) -> FitResult:
+    """Fit ``psi_ddot = -a_psi1 psi_dot + a_psi2 delta_r [+ c_beta beta + c_p p + c_da delta_a] + d``.
 
     Parameters
     ----------
     data : DataFrame or FlightLog
         A frame indexed by time (or with ``t_s``) with ``psi_dot`` and ``rudder`` columns,
-        optionally ``aileron`` and ``groundspeed``; or a loaded log (see :func:`fit_log`).
+        optionally ``aileron``, ``groundspeed``, ``beta`` (sideslip, rad) and ``p`` (roll
+        rate, rad/s); or a loaded log (see :func:`fit_log`).
+    beta : "auto" or bool
+        The sideslip term (module notes): ``"auto"`` (default) when the data carry
+        sideslip that identifies it, ``True`` insists, ``False`` fits eq:gen51 as is.
+    cross : "auto" or bool
+        With the sideslip term, also the roll-rate and aileron terms (default when given).
     **kw
         Passed to :func:`fit_axis` (``fs_hz``, ``lam``) or :func:`fit_log`.
 
     Returns
     -------
     FitResult
-        ``a1`` = a_psi1, ``a2`` = a_psi2.
+        ``a1`` = a_psi1, ``a2`` = a_psi2; ``terms["c_beta"]`` etc. when augmented
+        (:attr:`FitResult.model` says which model was fitted).
     """
-    return _fit_frame(data, "yaw", **kw)
+    return _fit_frame(data, "yaw", beta, cross, **kw)
 
 
-def fit_roll(data: pd.DataFrame | FlightLog, **kw: object) -> FitResult:
+def fit_roll(
+    data: pd.DataFrame | FlightLog,
+    *,
+    beta: BetaMode = False,
+    cross: BetaMode = "auto",
+    **kw: object,
+) -> FitResult:
     """Fit ``phi_ddot = -a_phi1 phi_dot + a_phi2 delta_a + d`` (columns ``phi_dot``, ``aileron``).
 
-    See :func:`fit_yaw` for the parameters.
+    ``beta`` (default ``False``: the base model) adds ``c_beta beta`` (``C_p_beta``) and,
+    with ``cross``, ``c_r r + c_dr delta_r`` (columns ``beta``, ``r``, ``rudder``). See
+    :func:`fit_yaw` for the parameters.
     """
-    return _fit_frame(data, "roll", **kw)
+    return _fit_frame(data, "roll", beta, cross, **kw)
 
 
 def log_fit_frame(log: FlightLog) -> tuple[pd.DataFrame, float]:
-    """Rates, surfaces and groundspeed of a log on the attitude time base.
+    """Rates, surfaces, sideslip and groundspeed of a log on the attitude time base.
 
     Returns
     -------
     frame : DataFrame
-        ``phi_dot``, ``psi_dot``, ``aileron``, ``rudder`` (when present), ``groundspeed``.
+        ``phi_dot``, ``psi_dot``, ``p``, ``r`` (body rates), ``aileron``, ``rudder`` (when
+        present), ``beta`` (sideslip, when logged; NaN outside its span), ``groundspeed``.
     fs_hz : float
         The lower of the attitude and servo sample rates.
     """
@@ -559,12 +781,22 @@ def log_fit_frame(log: FlightLog) -> tuple[pd.DataFrame, float]:
     t = att.index.to_numpy(dtype=float)
     ts = surf.index.to_numpy(dtype=float)
     frame = pd.DataFrame(
-        {"phi_dot": att["phi_dot"].to_numpy(), "psi_dot": att["psi_dot"].to_numpy()},
+        {
+            "phi_dot": att["phi_dot"].to_numpy(),
+            "psi_dot": att["psi_dot"].to_numpy(),
+            "p": att["rollspeed"].to_numpy(),
+            "r": att["yawspeed"].to_numpy(),
+        },
         index=att.index,
     )
     for c in ("aileron", "rudder"):
         if c in surf:
             frame[c] = np.interp(t, ts, surf[c].to_numpy(), left=np.nan, right=np.nan)
+    if log.has("sideslip"):
+        ss = log.sideslip
+        frame["beta"] = np.interp(
+            t, ss.index.to_numpy(dtype=float), ss["ssa"].to_numpy(), left=np.nan, right=np.nan
+        )
     if log.has("groundspeed"):
         g = log.groundspeed
         frame["groundspeed"] = np.interp(
@@ -574,25 +806,50 @@ def log_fit_frame(log: FlightLog) -> tuple[pd.DataFrame, float]:
     return frame, fs
 
 
+def _aircraft_constants(aircraft: object) -> tuple[float, float, float]:
+    """``(rho, S, b)`` from an ``Aircraft``, its ``to_dict()`` or a preset name."""
+    if isinstance(aircraft, str):
+        import wingslevel as wl
+
+        aircraft = wl.Aircraft.preset(aircraft)
+    d = aircraft if isinstance(aircraft, Mapping) else aircraft.to_dict()  # type: ignore[attr-defined]
+    try:
+        return float(d["air"]["rho"]), float(d["geometry"]["s"]), float(d["geometry"]["b"])
+    except (KeyError, TypeError) as exc:
+        raise ParameterError(f"aircraft needs air.rho, geometry.s and geometry.b: {exc}") from exc
+
+
 def fit_log(
     log: FlightLog,
     axis: Axis = "yaw",
     *,
     modes: tuple[str, ...] | None = None,
     lam: float | None = None,
+    beta: BetaMode | None = None,
+    cross: BetaMode = "auto",
+    aircraft: object | None = None,
 ) -> FitResult:
     """Fit one axis from a loaded log.
 
     Parameters
     ----------
     log : FlightLog
-        The log (needs attitude and servo outputs).
+        The log (needs attitude and servo outputs; sideslip from AOA_SSA / AOA is used
+        when present, see ``beta``).
     axis : {"yaw", "roll"}
         Which model.
     modes : tuple of str, optional
         Keep only samples in these flight modes (default: all).
     lam : float, optional
         SVF bandwidth (rad/s).
+    beta : "auto" or bool, optional
+        The sideslip term (module notes); default ``"auto"`` for yaw, ``False`` for roll.
+    cross : "auto" or bool
+        With the sideslip term, also the other rate and surface.
+    aircraft : Aircraft, mapping or str, optional
+        With it (``air.rho``, ``geometry.s``, ``geometry.b``), an augmented fit also reports
+        the implied ``C_r_beta`` (yaw) / ``C_p_beta`` (roll) in ``terms`` and ``ci``, at the
+        log's median airspeed.
 
     Returns
     -------
@@ -600,6 +857,7 @@ def fit_log(
         Not identifiable (with the reason) when the log lacks servo outputs or a rudder /
         aileron channel.
     """
+    mode = _BETA_DEFAULT[axis] if beta is None else beta
     rate_col, u_col, o_col = _COLS[axis]
     ground: list[str] = []
     if log.has("groundspeed"):
@@ -626,7 +884,8 @@ def fit_log(
     if modes is not None:
         frame = frame[np.isin(log.mode_at(frame.index), list(modes))]
     t = frame.index.to_numpy(dtype=float)
-    return fit_axis(
+    r_col = _OTHER_RATE[axis]
+    res = fit_axis(
         t,
         frame[rate_col].to_numpy(),
         frame[u_col].to_numpy(),
@@ -635,4 +894,17 @@ def fit_log(
         groundspeed=frame["groundspeed"].to_numpy() if "groundspeed" in frame else None,
         fs_hz=fs,
         lam=lam,
+        beta=frame["beta"].to_numpy() if "beta" in frame else None,
+        other_rate=frame[r_col].to_numpy(),
+        use_beta=mode,
+        cross=cross,
     )
+    if aircraft is not None and res.augmented and log.has("airspeed"):
+        rho, s, b = _aircraft_constants(aircraft)
+        va = float(np.nanmedian(log.airspeed["airspeed"].to_numpy()))
+        name = "C_r_beta" if axis == "yaw" else "C_p_beta"
+        v, ci = res.sideslip_derivative(rho=rho, va=va, s=s, b=b)
+        res.terms[name] = v
+        res.ci[name] = ci
+        res.diagnostics["va_median"] = va
+    return res

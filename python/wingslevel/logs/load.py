@@ -57,6 +57,7 @@ _TLOG_TYPES = [
     "RC_CHANNELS",
     "SCALED_PRESSURE",
     "AUTOPILOT_VERSION",
+    "AOA_SSA",
 ]
 _TLOG_CLOCK = {
     "ATTITUDE": ("time_boot_ms", 1e-3),
@@ -66,7 +67,10 @@ _TLOG_CLOCK = {
     "RC_CHANNELS": ("time_boot_ms", 1e-3),
     "SCALED_PRESSURE": ("time_boot_ms", 1e-3),
     "SERVO_OUTPUT_RAW": ("time_usec", 1e-6),
+    "AOA_SSA": ("time_usec", 1e-6),
 }
+# messages whose own clock is used for their time but not as a reference for the others
+_TLOG_CLOCK_NOREF = {"SERVO_OUTPUT_RAW", "AOA_SSA"}
 _DF_TYPES = [
     "ATT",
     "IMU",
@@ -84,6 +88,7 @@ _DF_TYPES = [
     "ORGN",
     "MSG",
     "VER",
+    "AOA",
 ]
 _GCS_TYPES = {6, 18, 26, 27}  # MAV_TYPE_GCS, ONBOARD_CONTROLLER, SERVO, ADSB
 _MAV_AUTOPILOT_INVALID = 8
@@ -99,6 +104,7 @@ _NEEDS: dict[str, tuple[str, ...]] = {
     "nav": ("NAV_CONTROLLER_OUTPUT", "NTUN"),
     "mission_current": ("MISSION_CURRENT",),
     "targets": ("POSITION_TARGET_GLOBAL_INT",),
+    "sideslip": ("AOA_SSA", "AOA"),
 }
 
 
@@ -164,7 +170,7 @@ class FlightLog:
         name : str
             One of ``attitude``, ``position``, ``airspeed``, ``groundspeed``, ``agl``,
             ``servos``, ``surfaces``, ``nav``, ``mission_current``, ``targets``,
-            ``statustext``.
+            ``statustext``, ``sideslip``.
 
         Returns
         -------
@@ -187,6 +193,10 @@ class FlightLog:
     servos = property(lambda self: self.frame("servos"), doc="Raw PWM per channel (us).")
     surfaces = property(lambda self: self.frame("surfaces"), doc="Surface deflections (rad).")
     nav = property(lambda self: self.frame("nav"), doc="Navigation controller output.")
+    sideslip = property(
+        lambda self: self.frame("sideslip"),
+        doc="Angle of attack ``aoa`` and sideslip ``ssa`` (rad; AOA_SSA / DataFlash AOA).",
+    )
 
     @property
     def t_start(self) -> float:
@@ -342,7 +352,7 @@ def _read_tlog(
     # boot clock: reference points from messages that carry it
     ref_i, ref_t = [], []
     for i, mtype, _, _, d in raw:
-        if mtype in _TLOG_CLOCK and mtype != "SERVO_OUTPUT_RAW":
+        if mtype in _TLOG_CLOCK and mtype not in _TLOG_CLOCK_NOREF:
             key, scale = _TLOG_CLOCK[mtype]
             tv = d.get(key, 0) * scale
             if tv > 0:
@@ -751,6 +761,10 @@ def _build_tlog(
     )
     if len(nav):
         frames["nav"] = nav
+    d2r = math.pi / 180.0
+    ssa = _df(raw.get("AOA_SSA", []), {"aoa": "AOA", "ssa": "SSA"}, {"aoa": d2r, "ssa": d2r})
+    if len(ssa):
+        frames["sideslip"] = ssa
     mc = _df(raw.get("MISSION_CURRENT", []), {"seq": "seq"})
     if len(mc):
         frames["mission_current"] = mc
@@ -912,6 +926,9 @@ def _build_dataflash(
     if rcou:
         ncols = max(int(k[1:]) for k in rcou[0] if k.startswith("C") and k[1:].isdigit())
         frames["servos"] = _df(rcou, {f"servo{i}": f"C{i}" for i in range(1, ncols + 1)})
+    aoa = _df(raw.get("AOA", []), {"aoa": "AOA", "ssa": "SSA"}, {"aoa": d2r, "ssa": d2r})
+    if len(aoa):
+        frames["sideslip"] = aoa
     nt = _df(
         raw.get("NTUN", []),
         {

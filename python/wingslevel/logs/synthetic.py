@@ -4,7 +4,8 @@
 with rudder and aileron excited independently by multisines; :func:`write_tlog` writes
 MAVLink 2 ATTITUDE, SERVO_OUTPUT_RAW, GLOBAL_POSITION_INT, VFR_HUD, HEARTBEAT (AUTO) and
 PARAM_VALUE (SERVOn_FUNCTION/MIN/TRIM/MAX/REVERSED, so the loader's mapping is exercised)
-with sensor noise and PWM quantization. :func:`simulate_nonlinear` flies the full 6-DOF
+with sensor noise and PWM quantization, and AOA_SSA when the truth has sideslip
+(``beta``). :func:`simulate_nonlinear` flies the full 6-DOF
 model (``wl.Dynamics``) near trim instead, with the truth from ``wl.linear_model``.
 """
 
@@ -48,6 +49,7 @@ class Noise:
     angle_rad: float = 0.002
     position_m: float = 0.3
     airspeed_m_s: float = 0.2
+    aoa_ssa_rad: float = math.radians(0.3)
 
 
 def _multisine(
@@ -170,6 +172,7 @@ def write_tlog(
     servos: Mapping[int, tuple[int, float, float, float, int]] | None = None,
     position_rate_hz: float = 10.0,
     seed: int = 1,
+    sideslip: bool = True,
 ) -> None:
     """Write ``truth`` (:func:`simulate_lateral` or :func:`simulate_nonlinear`) as a tlog.
 
@@ -177,6 +180,9 @@ def write_tlog(
     ``vn``/``ve`` and ``h`` (height change, m) are used when present (the nonlinear
     simulator gives them); otherwise pitch is 0, the body rates follow from the Euler rates
     at theta = 0, elevator is at PWM trim, throttle at 0.6 and the velocity along ``psi``.
+    With a ``beta`` column (sideslip, rad) an AOA_SSA message (degrees, ``time_usec`` on
+    the boot clock, white noise ``noise.aoa_ssa_rad``) goes with every ATTITUDE; its AOA
+    is ``alpha`` when present, else 0.
 
     Parameters
     ----------
@@ -205,6 +211,8 @@ def write_tlog(
         Rate of GLOBAL_POSITION_INT and VFR_HUD.
     seed : int
         Noise seed.
+    sideslip : bool
+        Write AOA_SSA when ``truth`` has ``beta`` (default); ``False`` leaves it out.
     """
     from pymavlink.dialects.v20 import ardupilotmega as mav2
 
@@ -256,6 +264,11 @@ def write_tlog(
     vn = truth["vn"].to_numpy() if "vn" in truth else va * np.cos(psi_true)
     ve = truth["ve"].to_numpy() if "ve" in truth else va * np.sin(psi_true)
     alt = relative_alt + (truth["h"].to_numpy() if "h" in truth else np.zeros(m))
+    with_ssa = sideslip and "beta" in truth
+    if with_ssa:  # drawn after the other noise, so the rest of the log is as without it
+        ssa_deg = np.degrees(truth["beta"].to_numpy() + rng.normal(0, noise.aoa_ssa_rad, m))
+        alpha_t = truth["alpha"].to_numpy() if "alpha" in truth else np.zeros(m)
+        aoa_deg = np.degrees(alpha_t + rng.normal(0, noise.aoa_ssa_rad, m))
     pos_every = max(1, round((1.0 / position_rate_hz) / np.median(np.diff(t))))
 
     records: list[tuple[float, bytes]] = []
@@ -289,6 +302,11 @@ def write_tlog(
             tb[i],
             mav.servo_output_raw_encode(round(tb[i] * 1e6) & 0xFFFFFFFF, 0, *raw),
         )
+        if with_ssa:
+            add(
+                tb[i],
+                mav.aoa_ssa_encode(round(tb[i] * 1e6), float(aoa_deg[i]), float(ssa_deg[i])),
+            )
         if i % pos_every == 0:
             add(
                 tb[i],
@@ -421,7 +439,7 @@ def simulate_nonlinear(
     -------
     DataFrame
         Indexed by ``t_s`` (0-based): ``phi``, ``theta``, ``psi`` (unwrapped), ``phi_dot``,
-        ``psi_dot`` (Euler rates), ``p``, ``q``, ``r``, ``beta``, ``aileron``, ``rudder``,
+        ``psi_dot`` (Euler rates), ``p``, ``q``, ``r``, ``alpha``, ``beta``, ``aileron``, ``rudder``,
         ``elevator``, ``throttle``, ``n``, ``e``, ``h``, ``vn``, ``ve``, ``airspeed``;
         ``attrs`` holds the true coefficients (:func:`nonlinear_truth`) and the trim.
     """
@@ -487,7 +505,7 @@ def simulate_nonlinear(
     psi_unwrap = psi0
     m = (n_steps - k0) // every + 1
     cols = (
-        "phi theta psi phi_dot psi_dot p q r beta aileron rudder elevator throttle "
+        "phi theta psi phi_dot psi_dot p q r alpha beta aileron rudder elevator throttle "
         "n e h vn ve airspeed"
     ).split()
     out = np.empty((m, len(cols)))
@@ -532,6 +550,7 @@ def simulate_nonlinear(
                 p,
                 q,
                 r,
+                math.atan2(w, u),
                 math.asin(max(-1.0, min(1.0, v / vt))),
                 da,
                 dr,
