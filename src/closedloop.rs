@@ -332,7 +332,7 @@ fn gains_from_dict(d: &Bound<'_, PyDict>) -> PyResult<Gains> {
 
 /// Build an autopilot specification (see `wingslevel.autopilots` for the documented API).
 #[pyfunction]
-#[pyo3(signature = (kappa, *, roll_wn = None, roll_zeta = None, course_zeta = None, w_chi = None, heading_wn = None, heading_zeta = None, phi_max_rad = None, aotc_rudder = "yaw_damper", slew_rate = None, slew_tau = 0.0, roll_ki = 0.0, course_compensation = false, gains = None, name = None))]
+#[pyo3(signature = (kappa, *, roll_wn = None, roll_zeta = None, course_zeta = None, w_chi = None, heading_wn = None, heading_zeta = None, phi_max_rad = None, aotc_rudder = "yaw_damper", slew_rate = None, slew_tau = 0.0, roll_ki = 0.0, course_compensation = false, moment_compensation = false, gains = None, name = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn autopilot_spec(
     kappa: f64,
@@ -348,6 +348,7 @@ pub fn autopilot_spec(
     slew_tau: f64,
     roll_ki: f64,
     course_compensation: bool,
+    moment_compensation: bool,
     gains: Option<Bound<'_, PyDict>>,
     name: Option<String>,
 ) -> PyResult<PyAutopilotSpec> {
@@ -368,6 +369,7 @@ pub fn autopilot_spec(
         cfg.slew = Some(SlewConfig::new(r, slew_tau).map_err(BindError)?);
     }
     cfg.course_compensation = course_compensation;
+    cfg.moment_compensation = moment_compensation;
     cfg.validate().map_err(BindError)?;
     let mut spec = DesignSpec::default();
     let ls = |wn: Option<f64>, z: Option<f64>, base: LoopSpec| -> PyResult<LoopSpec> {

@@ -139,3 +139,19 @@ def test_course_compensation_removes_most_of_ratcs_standing_offset(aerosonde: wl
     assert abs(c.lat_mean_m) < 0.6 * abs(p.lat_mean_m), (p.lat_mean_m, c.lat_mean_m)
     assert c.lat_std_m < 0.5 * p.lat_std_m, (p.lat_std_m, c.lat_std_m)
     assert c.roll_rms_deg < 5.0  # still wings level
+
+
+def test_moment_compensation_flies_ratc_wings_level(aerosonde: wl.Aircraft) -> None:
+    # Plain RATC holds the wings level only through a standing bank error against the
+    # dihedral moment C_ell_beta beta of its skidding turns; the aileron feed-forward of
+    # moment_compensation cancels it (and the rudder the weathercock moment), so the roll
+    # RMS and the image error at 450 m must fall a lot, the plan still flown to the end.
+    plan = wl.plans.rectangle()
+    plain = fly(aerosonde, wl.autopilots.ratc(), plan)
+    comp = fly(aerosonde, wl.autopilots.ratc(moment_compensation=True), plan)
+    p = plain.stats().set_index("segment").loc["whole"]
+    c = comp.stats().set_index("segment").loc["whole"]
+    assert comp.end == "plan_finished"
+    assert c.roll_rms_deg < 0.25 * p.roll_rms_deg, (p.roll_rms_deg, c.roll_rms_deg)
+    assert c.img450_rms_m < 0.5 * p.img450_rms_m, (p.img450_rms_m, c.img450_rms_m)
+    assert float(np.max(np.abs(comp.lateral_error))) < 80.0  # the RATC tube

@@ -16,7 +16,13 @@ Findings (measured, wn 6 rad/s, zeta 0.6):
 * Full Aerosonde: the weathercock moment C_n_beta beta, which eq:gen51 lumps into d_psi and
   the design ignores, opposes the turn. The heading reaches only about 71 % of the command
   at the designed 2 % settling time (about 1 s) and about 93 % after 4 s, with no overshoot:
-  the designed response is not what the full airframe does.
+  the designed response is not what the full airframe does. The linearised full lateral
+  loop (:func:`wingslevel.design.ratc_lateral_closed_loop`) predicts the flown response
+  within 1 % of the step: a slow pole (-0.44 s^-1) next to the side-force zero.
+* Full Aerosonde with the moment compensation (the rudder and aileron cancel the beta,
+  cross-rate and cross-control moments, written here from the linear model's own
+  coefficients): eq:gen81 within 10 % (measured within 1 %), and the linear compensated
+  loop has exactly the designed heading and roll poles.
 """
 
 from __future__ import annotations
@@ -71,7 +77,18 @@ class Step:
     flown: dict[str, float]
 
 
-def _heading_step(ac: wl.Aircraft) -> Step:
+def _compensation(lm: wl.LinearModel) -> tuple[np.ndarray, np.ndarray]:
+    """Moment feed-forward from the linear model's rows: ``M du = u + F x`` (see
+    :func:`wingslevel.design.ratc_lateral_closed_loop`), as (F over (v, p, r), M^-1)."""
+    a, b = (np.asarray(m, dtype=float) for m in lm.lateral_ss())
+    f = np.zeros((2, 3))
+    f[0, 0], f[0, 2] = -a[1, 0] / b[1, 0], -a[1, 2] / b[1, 0]
+    f[1, 0], f[1, 1] = -a[2, 0] / b[2, 1], -a[2, 1] / b[2, 1]
+    m = np.array([[1.0, b[1, 1] / b[1, 0]], [b[2, 0] / b[2, 1], 1.0]])
+    return f, np.linalg.inv(m)
+
+
+def _heading_step(ac: wl.Aircraft, compensated: bool = False) -> Step:
     """Fly the RATC heading PD for a heading step; return the designed and flown responses."""
     tr = wl.trim(ac, VA)
     lm = wl.linear_model(ac, tr)
@@ -86,11 +103,15 @@ def _heading_step(ac: wl.Aircraft) -> Step:
     psi = np.empty(n + 1)
     psi[0] = _phi_psi(x)[1]
     u = u_trim.copy()
+    f, minv = _compensation(lm)
     for i in range(n):
         phi, psi_i = _phi_psi(x)
         p, r = x[10], x[12]
-        u[1] = np.clip(u_trim[1] - rk_p * phi - rk_d * p, -da_max, da_max)
-        u[2] = np.clip(u_trim[2] + k_p * (STEP - psi_i) - k_d * r, -dr_max, dr_max)
+        du = np.array([-rk_p * phi - rk_d * p, k_p * (STEP - psi_i) - k_d * r])
+        if compensated:
+            du = minv @ (du + f @ x[[4, 10, 12]])
+        u[1] = np.clip(u_trim[1] + du[0], -da_max, da_max)
+        u[2] = np.clip(u_trim[2] + du[1], -dr_max, dr_max)
         x = dyn.step(x, u)
         psi[i + 1] = _phi_psi(x)[1]
     y = (psi - psi[0]) / STEP
@@ -105,6 +126,21 @@ def decoupled() -> Step:
 @pytest.fixture(scope="module")
 def full() -> Step:
     return _heading_step(wl.Aircraft.preset("aerosonde"))
+
+
+@pytest.fixture(scope="module")
+def compensated() -> Step:
+    return _heading_step(wl.Aircraft.preset("aerosonde"), compensated=True)
+
+
+def _lateral_loop(moment_compensation: bool) -> ct.StateSpace:
+    ac = wl.Aircraft.preset("aerosonde")
+    lm = wl.linear_model(ac, wl.trim(ac, VA))
+    k_p, k_d = wl.ratc_gains(lm.a_psi1, lm.a_psi2, WN, ZETA)
+    rk_p, rk_d = wl.roll_gains(lm.a_phi1, lm.a_phi2, ROLL_WN, ROLL_ZETA)
+    return design.ratc_lateral_closed_loop(
+        lm, k_p, k_d, rk_p, rk_d, moment_compensation=moment_compensation
+    )
 
 
 def test_designed_loop_is_the_second_order_reference(decoupled: Step) -> None:
@@ -135,3 +171,33 @@ def test_weathercock_moment_stalls_heading_on_full_aerosonde(full: Step) -> None
     assert y[-1] < 0.95  # still short after about four designed settling times
     assert y.max() < 1.0  # no overshoot at all
     assert flown["RiseTime"] > 3.0 * designed["RiseTime"]
+
+
+def test_full_lateral_linear_loop_predicts_the_stall(full: Step) -> None:
+    # The shortfall is the physics of the full lateral model, not a simulation artefact:
+    # the linearised loop with the same gains reproduces the flown heading.
+    resp = ct.step_response(_lateral_loop(False), T=full.t)
+    psi_lin = resp.outputs[0] if resp.outputs.ndim == 1 else resp.outputs[0, 0]
+    assert np.max(np.abs(full.y - psi_lin)) < 0.01
+    slow = min(abs(p.real) for p in ct.poles(_lateral_loop(False)))
+    assert 0.2 < slow < 1.0  # the creeping pole, s^-1
+
+
+def test_moment_compensation_gives_the_designed_poles() -> None:
+    # Exact up to the Euler-rate kinematics at the trim pitch (theta* = 0.05 rad):
+    # psi_dot = r / cos(theta), phi_dot = p + r tan(theta), effects of order 1e-3.
+    poles = np.sort_complex(ct.poles(_lateral_loop(True)))
+    for wn, zeta in ((WN, ZETA), (ROLL_WN, ROLL_ZETA)):
+        for want in design.second_order_poles(wn, zeta):
+            assert np.min(np.abs(poles - want)) < 2e-3 * wn
+    plain = np.sort_complex(ct.poles(_lateral_loop(False)))
+    heading = design.second_order_poles(WN, ZETA)
+    assert min(np.min(np.abs(plain - want)) for want in heading) > 0.1 * WN
+
+
+def test_compensated_full_aerosonde_matches_eq_gen81(compensated: Step) -> None:
+    designed, flown = compensated.designed, compensated.flown
+    assert flown["RiseTime"] == pytest.approx(designed["RiseTime"], rel=REL_TOL)
+    assert flown["Overshoot"] == pytest.approx(designed["Overshoot"], rel=REL_TOL)
+    assert flown["PeakTime"] == pytest.approx(designed["PeakTime"], rel=REL_TOL)
+    assert compensated.y[-1] == pytest.approx(1.0, abs=0.02)

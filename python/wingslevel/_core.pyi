@@ -254,6 +254,7 @@ def autopilot_spec(
     slew_tau: float = 0.0,
     roll_ki: float = 0.0,
     course_compensation: bool = False,
+    moment_compensation: bool = False,
     gains: dict[str, float] | None = None,
     name: str | None = None,
 ) -> AutopilotSpec: ...

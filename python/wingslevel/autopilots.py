@@ -30,6 +30,7 @@ def blended(
     slew_tau_s: float = 0.0,
     roll_ki: float = 0.0,
     course_compensation: bool = False,
+    moment_compensation: bool = False,
     gains: Mapping[str, float] | None = None,
     name: str | None = None,
 ) -> AutopilotSpec:
@@ -63,6 +64,14 @@ def blended(
         Command the rudder heading loop with ``psi_c = chi_c - (chi - psi)`` instead of the
         paper's ``psi_c = chi_c``: removes RATC's steady offset from sideslip in turns and
         crab in crosswind (an option beyond the paper).
+    moment_compensation : bool
+        Cancel the lateral disturbance moments that the roll model and eq:gen51 leave out
+        (``d_phi``, ``d_psi``: the dihedral and weathercock sideslip terms, the cross-rate
+        and cross-control terms) with aileron and rudder feed-forward, so both loops fly
+        the second-order responses they were designed for. Without it the weathercock
+        moment stalls a heading step of the full Aerosonde near 70-90 % of the command
+        (see :func:`wingslevel.design.ratc_lateral_closed_loop`). The rudder part is scaled
+        by ``kappa``; the AOTC rudder law is left as designed. An option beyond the paper.
     gains : mapping, optional
         Explicit gains (names as in ``spec.gains(aircraft)``); loops not named are zero.
     name : str, optional
@@ -88,6 +97,7 @@ def blended(
         slew_tau=slew_tau_s,
         roll_ki=roll_ki,
         course_compensation=course_compensation,
+        moment_compensation=moment_compensation,
         gains=None if gains is None else {str(k): float(v) for k, v in gains.items()},
         name=name,
     )

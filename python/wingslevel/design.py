@@ -12,7 +12,11 @@ Lateral (the paper's eq:gen51 - eq:gen81 and eq:coordTurn - eq:coordTurn4):
 * roll from aileron: ``phi / delta_a = a_phi2 / (s (s + a_phi1))`` with the same PD loop;
 * AOTC course, eq:coordTurn4: ``chi / phi = g / (V_g s)``, a PI on the course error giving
   the bank command of the closed roll loop (successive loop closure);
-* sideslip from rudder: ``beta / delta_r = a_beta2 / (s + a_beta1)``.
+* sideslip from rudder: ``beta / delta_r = a_beta2 / (s + a_beta1)``;
+* the RATC heading loop around the full linearised lateral model
+  (:func:`ratc_lateral_closed_loop`): what the airframe does with the eq:gen61c gains once
+  the weathercock and dihedral moments that eq:gen51 lumps into ``d_psi`` are back in, with
+  or without the autopilot's moment compensation.
 
 Longitudinal (Beard & McLain ch. 5 - 6): pitch ``theta / delta_e = a_theta3 / (s^2 +
 a_theta1 s + a_theta2)`` with a PD loop on the measured rate, altitude ``h / theta = V_a / s``
@@ -57,6 +61,7 @@ __all__ = [
     "pitch_closed_form",
     "pitch_closed_loop",
     "pitch_plant",
+    "ratc_lateral_closed_loop",
     "roll_closed_form",
     "roll_closed_loop",
     "roll_plant",
@@ -695,6 +700,88 @@ def longitudinal_ss(lm: LinearModel) -> ct.StateSpace:
         inputs=list(inputs),
         outputs=list(states),
         name="longitudinal",
+    )
+
+
+def ratc_lateral_closed_loop(
+    lm: LinearModel,
+    k_p: float,
+    k_d: float,
+    k_p_phi: float,
+    k_d_phi: float,
+    *,
+    moment_compensation: bool = False,
+) -> ct.StateSpace:
+    """RATC around the full linearised lateral model: heading PD on the rudder, wings held
+    level by the roll PD.
+
+    ``delta_r = k_p (psi_c - psi) - k_d r`` and ``delta_a = -k_p_phi phi - k_d_phi p``
+    (deviations from trim) close :func:`lateral_ss`. Unlike :func:`heading_closed_loop`
+    (eq:gen81, the paper's ``d_psi = 0``), this keeps every coupling of the linear model:
+    on the Aerosonde the weathercock term ``C_n_beta beta`` leaves a slow pole next to the
+    zero at the side-force pole, and a heading step stalls near 70-90 % of the command
+    before it creeps on.
+
+    With ``moment_compensation`` the loop includes the autopilot option of the same name,
+    written from the model's own coefficients: the rudder cancels the ``beta``, ``p`` and
+    ``delta_a`` terms of the yaw-acceleration row, the aileron the ``beta``, ``r`` and
+    ``delta_r`` terms of the roll-acceleration row (``beta = v / V_a``). The heading response
+    is then eq:gen81 up to the small ``1/cos(theta)`` of the Euler-rate kinematics.
+
+    Parameters
+    ----------
+    lm : LinearModel
+        Linear model at the trim.
+    k_p, k_d : float
+        Heading gains (eq:gen61c).
+    k_p_phi, k_d_phi : float
+        Roll gains.
+    moment_compensation : bool
+        Close the loop with the moment feed-forward.
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``psi_c``; outputs ``psi``, ``phi`` (rad), ``beta`` (rad, ``v / V_a``),
+        ``delta_a``, ``delta_r`` (rad, about trim); states ``(v, p, r, phi, psi)``.
+
+    Raises
+    ------
+    ValueError
+        If a gain is not finite.
+    """
+    k_p, k_d = _finite("k_p", k_p), _finite("k_d", k_d)
+    k_p_phi, k_d_phi = _finite("k_p_phi", k_p_phi), _finite("k_d_phi", k_d_phi)
+    a, b = (np.asarray(m, dtype=float) for m in lm.lateral_ss())
+    iv, ip, ir, iphi, ipsi = range(5)
+    # loop outputs u = K x + L psi_c (rows delta_a, delta_r)
+    k = np.zeros((2, 5))
+    k[0, ip], k[0, iphi] = -k_d_phi, -k_p_phi
+    k[1, ir], k[1, ipsi] = -k_d, -k_p
+    ell = np.array([[0.0], [k_p]])
+    if moment_compensation:
+        # Deflections: M u_total = u + F x, with F cancelling the coupling columns and M
+        # the cross-control coupling (see wingslevel's autopilot::compensation).
+        f = np.zeros((2, 5))
+        f[0, iv], f[0, ir] = -a[ip, iv] / b[ip, 0], -a[ip, ir] / b[ip, 0]
+        f[1, iv], f[1, ip] = -a[ir, iv] / b[ir, 1], -a[ir, ip] / b[ir, 1]
+        m = np.array([[1.0, b[ip, 1] / b[ip, 0]], [b[ir, 0] / b[ir, 1], 1.0]])
+        minv = np.linalg.inv(m)
+        k, ell = minv @ (k + f), minv @ ell
+    a_cl = a + b @ k
+    b_cl = b @ ell
+    c = np.vstack([np.eye(5)[ipsi], np.eye(5)[iphi], np.eye(5)[iv] / lm.va, k])
+    d = np.vstack([np.zeros((3, 1)), ell])
+    states, _, _, _ = lm.names()
+    return ct.ss(
+        a_cl,
+        b_cl,
+        c,
+        d,
+        states=list(states),
+        inputs=["psi_c"],
+        outputs=["psi", "phi", "beta", "delta_a", "delta_r"],
+        name="ratc_lateral_closed_loop",
     )
 
 

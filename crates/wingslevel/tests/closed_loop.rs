@@ -303,6 +303,10 @@ fn check_step(name: &str, wn: f64, zeta: f64, t: &[f64], y: &[f64], step: f64, t
 /// about 5.8 % (0.002 s: the hold's effect is below 1 % of the figures).
 const DT_STEP: f64 = 0.002;
 
+/// Control rate of the compensated roll-step check (s): see
+/// [`roll_step_matches_designed_second_order`].
+const DT_ROLL: f64 = 0.0005;
+
 /// The Aerosonde with the lateral cross-coupling derivatives that eq:gen51 (yaw) and the
 /// roll model `a_phi2 / (s (s + a_phi1))` treat as disturbances set to zero: the
 /// weathercock `C_n_beta`, the dihedral `C_ell_beta`, `C_ell_r` and `C_n_p`. Every other
@@ -318,14 +322,51 @@ fn aerosonde_decoupled() -> AircraftParams {
 }
 
 /// RATC heading step through `Autopilot::update` (no path follower, `psi_c = chi_c`).
-fn heading_step(params: AircraftParams, dt: f64, wn: f64, zeta: f64) -> (Vec<f64>, Vec<f64>) {
+fn heading_step(
+    params: AircraftParams,
+    dt: f64,
+    wn: f64,
+    zeta: f64,
+    cfg: AutopilotConfig,
+) -> (Vec<f64>, Vec<f64>, Autopilot) {
     let dynm = Dynamics::new(params, dt).unwrap();
     let mut spec = DesignSpec::default();
     spec.heading.omega_n = wn;
     spec.heading.zeta = zeta;
-    let mut ap = Autopilot::design(&dynm, VA, &spec, AutopilotConfig::ratc()).unwrap();
+    let mut ap = Autopilot::design(&dynm, VA, &spec, cfg).unwrap();
     let (t, _, psi) = drive(&dynm, &mut ap, 3.0, |_| HEADING_STEP);
-    (t, psi)
+    (t, psi, ap)
+}
+
+/// The RATC heading step predicted by the linearised full lateral model (`LinearModel`'s
+/// numerical Jacobians: states v, p, r, phi, psi), with the wings-level roll PD and the
+/// heading PD closed around it (plain RATC, no compensation), integrated with RK4 at `dt`.
+/// An anchor independent of the closed-loop code: it shares only the force model.
+fn linear_ratc_heading_step(params: AircraftParams, gains: &Gains, dt: f64, n: usize) -> Vec<f64> {
+    use nalgebra::{SMatrix, SVector};
+    let dynm = Dynamics::new(params, dt).unwrap();
+    let tr = trim(&dynm, VA, 0.0, f64::INFINITY).unwrap();
+    let lin = wingslevel::linear::LinearModel::new(&dynm, &tr);
+    // u = K x + k_ref psi_c: delta_a = -kp_phi phi - kd_phi p, delta_r = kp_psi (psi_c - psi) - kd_psi r
+    let mut k = SMatrix::<f64, 2, 5>::zeros();
+    k[(0, 1)] = -gains.roll_kd;
+    k[(0, 3)] = -gains.roll_kp;
+    k[(1, 2)] = -gains.heading_kd;
+    k[(1, 4)] = -gains.heading_kp;
+    let a = lin.a_lat + lin.b_lat * k;
+    let bref: SVector<f64, 5> = lin.b_lat.column(1) * gains.heading_kp * HEADING_STEP;
+    let f = |x: &SVector<f64, 5>| a * x + bref;
+    let mut x = SVector::<f64, 5>::zeros();
+    let mut psi = vec![0.0];
+    for _ in 0..n {
+        let k1 = f(&x);
+        let k2 = f(&(x + 0.5 * dt * k1));
+        let k3 = f(&(x + 0.5 * dt * k2));
+        let k4 = f(&(x + dt * k3));
+        x += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        psi.push(x[4]);
+    }
+    psi
 }
 
 const HEADING_STEP: f64 = 10.0 * PI / 180.0;
@@ -338,19 +379,38 @@ const BANK_STEP: f64 = 10.0 * PI / 180.0;
 /// Findings that set the test conditions:
 /// - The default heading damping (zeta 0.9) designs an overshoot of 0.15 %, too small to
 ///   compare; the test uses zeta 0.6 (designed overshoot 9.48 %) at the default wn 6.
-/// - On the full Aerosonde the response cannot meet eq:gen81: the weathercock moment
-///   `C_n_beta beta` (beta = -(psi - chi) while the course lags) opposes the rudder, so the
-///   heading stalls near 0.7-0.9 of the step and creeps on as the course follows (zeta
-///   0.6: peak 0.885 of the step, 90 % not reached in 3 s; at wn 30 it nearly meets the
-///   design). The test therefore runs where the paper's assumptions hold, on
-///   [`aerosonde_decoupled`] at [`DT_STEP`] (measured: overshoot 9.98 %, rise 0.3066 s vs
-///   0.3090 s); the full Aerosonde's shortfall is asserted as well so a change shows up.
+/// - The plain PD on the full Aerosonde cannot meet eq:gen81, and the linearised full
+///   lateral model says why: the weathercock moment `C_n_beta beta` (beta = -(psi - chi)
+///   while the course lags), which eq:gen51 lumps into `d_psi`, adds about 20 s^-2 of
+///   stiffness towards the *course* to the designed 36 s^-2 towards the command, and leaves a
+///   slow closed-loop pole next to the zero at the side-force pole `-a_beta1`: the heading
+///   stalls near 0.7-0.9 of the step and creeps on as the course follows. The nonlinear
+///   response is checked against that linear prediction (within 1.5 % of the step).
+/// - With `moment_compensation` (the rudder and aileron cancel the modelled `d_psi` and
+///   `d_phi`), the full Aerosonde flies eq:gen81 with the same eq:gen61c gains: asserted
+///   within 10 % at dt 2 ms and 10 ms. The decoupled airframe with the plain PD is kept
+///   as a second check that the gains themselves give eq:gen81.
 #[test]
 fn ratc_heading_step_matches_designed_second_order() {
     let (wn, zeta) = (DesignSpec::default().heading.omega_n, 0.6);
-    let (t, psi) = heading_step(aerosonde_decoupled(), DT_STEP, wn, zeta);
+    let compensated = AutopilotConfig {
+        moment_compensation: true,
+        ..AutopilotConfig::ratc()
+    };
+    for dt in [DT_STEP, DT] {
+        let (t, psi, _) = heading_step(AircraftParams::aerosonde(), dt, wn, zeta, compensated);
+        let name = format!("RATC heading, full Aerosonde, moment compensation, dt {dt}");
+        check_step(&name, wn, zeta, &t, &psi, HEADING_STEP, 0.10);
+    }
+    let (t, psi, _) = heading_step(
+        aerosonde_decoupled(),
+        DT_STEP,
+        wn,
+        zeta,
+        AutopilotConfig::ratc(),
+    );
     check_step(
-        "RATC heading (decoupled)",
+        "RATC heading (decoupled, plain PD)",
         wn,
         zeta,
         &t,
@@ -359,35 +419,65 @@ fn ratc_heading_step_matches_designed_second_order() {
         0.10,
     );
 
-    // The full Aerosonde at dt 0.01: the weathercock shortfall of the finding above.
-    let (t, psi) = heading_step(AircraftParams::aerosonde(), DT, wn, zeta);
-    let y = |tt: f64| psi[(tt / DT).round() as usize] / HEADING_STEP;
+    // The plain PD on the full Aerosonde: the weathercock shortfall, against the linearised
+    // full lateral closed loop.
+    let (t, psi, ap) = heading_step(
+        AircraftParams::aerosonde(),
+        DT_STEP,
+        wn,
+        zeta,
+        AutopilotConfig::ratc(),
+    );
+    let lin = linear_ratc_heading_step(
+        AircraftParams::aerosonde(),
+        ap.gains(),
+        DT_STEP,
+        psi.len() - 1,
+    );
+    let worst = psi
+        .iter()
+        .zip(&lin)
+        .map(|(a, b)| (a - b).abs() / HEADING_STEP)
+        .fold(0.0, f64::max);
+    let at = |v: &[f64], tt: f64| v[(tt / DT_STEP).round() as usize] / HEADING_STEP;
     let peak = psi.iter().fold(0.0f64, |a, &v| a.max(v / HEADING_STEP));
     let msg = format!(
-        "full Aerosonde heading step (wn {wn}, zeta {zeta}): peak {peak:.3}, y(0.5 s) {:.3}, y(1 s) {:.3}, y(3 s) {:.3} of the step",
-        y(0.5),
-        y(1.0),
-        y(t[t.len() - 1])
+        "plain PD, full Aerosonde (wn {wn}, zeta {zeta}): peak {peak:.3}, y(0.5 s) {:.3} (linear {:.3}), y(1 s) {:.3} (linear {:.3}), y(3 s) {:.3} (linear {:.3}); worst gap to the linear model {:.2} % of the step",
+        at(&psi, 0.5),
+        at(&lin, 0.5),
+        at(&psi, 1.0),
+        at(&lin, 1.0),
+        at(&psi, t[t.len() - 1]),
+        at(&lin, t[t.len() - 1]),
+        100.0 * worst
     );
     println!("{msg}");
-    assert!(peak < 0.95 && y(0.5) > 0.6 && y(3.0) > 0.85, "{msg}");
+    assert!(worst < 0.015, "{msg}");
+    assert!(peak < 0.95 && at(&psi, 1.0) < 0.9, "{msg}");
 }
 
 /// Roll loop, a 10 deg bank step. The bank command is imposed cleanly through the AOTC
 /// course loop without any API change: course gains kp = 1, ki = 0 (a user-supplied gain
 /// set) and a course command `chi_c = chi + phi_step`, so `phi_c = kp e_chi = phi_step`
 /// exactly at every step. The roll PD is synthesised for wn 15 (the default) and zeta 0.6
-/// (designed overshoot 9.48 %, measurable); the AOTC yaw damper stays on.
+/// (designed overshoot 9.48 %, measurable) and for the default zeta 0.707 (4.33 %); the
+/// AOTC yaw damper stays on.
 ///
-/// As for the heading loop, the test runs on [`aerosonde_decoupled`] at [`DT_STEP`]
-/// (measured overshoot 9.92 % vs 9.48 %, rise 0.1226 s vs 0.1236 s). Findings on the
-/// full Aerosonde (default zeta 0.707, designed overshoot 4.33 %): 5.75 % at dt 0.002 and
-/// 7.33 % at dt 0.01 (the dihedral `C_ell_beta` of the sideslip that builds as the bank
-/// starts a turn, and the hold delay); the rise time stays within 8 % (0.1323 s vs 0.1432 s
-/// at dt 0.01), which is asserted.
+/// The sample-and-hold of the digital loop matters at wn 15: at zeta 0.707 (designed
+/// overshoot 4.33 %) the decoupled airframe with the plain PD overshoots 4.32 % at
+/// dt 0.5 ms, 4.56 % at 2 ms and about 5.8 % at 10 ms. The compensated full-airframe check
+/// therefore runs at [`DT_ROLL`] (measured: 4.56 % at zeta 0.707, 10.0 % vs 9.48 % at
+/// zeta 0.6; rise times within 2 %).
+///
+/// On the full Aerosonde with the plain PD the overshoot is too large (5.75 % against
+/// 4.33 % at zeta 0.707, dt 2 ms): the dihedral moment `C_ell_beta beta` of the sideslip that
+/// builds as the bank starts a turn is not in the roll model. With `moment_compensation`
+/// the full Aerosonde meets the design within 10 %; the decoupled airframe with the plain
+/// PD is checked as well, and the plain PD's excess overshoot and rise time (within 10 %)
+/// on the full airframe.
 #[test]
 fn roll_step_matches_designed_second_order() {
-    let run = |params: AircraftParams, dt: f64, wn: f64, zeta: f64| {
+    let run = |params: AircraftParams, dt: f64, wn: f64, zeta: f64, comp: bool| {
         let dynm = Dynamics::new(params, dt).unwrap();
         let mut spec = DesignSpec::default();
         spec.roll.omega_n = wn;
@@ -399,29 +489,45 @@ fn roll_step_matches_designed_second_order() {
             ..*designed.gains()
         };
         let tr = trim(&dynm, VA, 0.0, f64::INFINITY).unwrap();
-        let mut ap = Autopilot::new(gains, AutopilotConfig::aotc(), dynm.params(), &tr).unwrap();
+        let cfg = AutopilotConfig {
+            moment_compensation: comp,
+            ..AutopilotConfig::aotc()
+        };
+        let mut ap = Autopilot::new(gains, cfg, dynm.params(), &tr).unwrap();
         let (t, phi, _) = drive(&dynm, &mut ap, 1.5, |m| m.chi + BANK_STEP);
         // the trim bank (propeller torque, ~0.01 deg) is the response's starting point
         let y: Vec<f64> = phi.iter().map(|p| p - phi[0]).collect();
         (t, y, BANK_STEP - phi[0])
     };
     let wn = DesignSpec::default().roll.omega_n;
-    let (t, y, step) = run(aerosonde_decoupled(), DT_STEP, wn, 0.6);
-    check_step("roll (decoupled)", wn, 0.6, &t, &y, step, 0.10);
+    let zeta_default = DesignSpec::default().roll.zeta;
+    for zeta in [0.6, zeta_default] {
+        let (t, y, step) = run(AircraftParams::aerosonde(), DT_ROLL, wn, zeta, true);
+        let name = format!("roll, full Aerosonde, moment compensation, dt {DT_ROLL}");
+        let name = name.as_str();
+        check_step(name, wn, zeta, &t, &y, step, 0.10);
+    }
+    let (t, y, step) = run(aerosonde_decoupled(), DT_STEP, wn, 0.6, false);
+    check_step("roll (decoupled, plain PD)", wn, 0.6, &t, &y, step, 0.10);
 
-    let zeta = DesignSpec::default().roll.zeta;
-    let (t, y, step) = run(AircraftParams::aerosonde(), DT, wn, zeta);
-    let (os_d, rise_d) = second_order_metrics(wn, zeta);
+    let (t, y, step) = run(
+        AircraftParams::aerosonde(),
+        DT_STEP,
+        wn,
+        zeta_default,
+        false,
+    );
+    let (os_d, rise_d) = second_order_metrics(wn, zeta_default);
     let (os_m, rise_m) = step_metrics(&t, &y, step);
     let msg = format!(
-        "full Aerosonde roll step (wn {wn}, zeta {zeta}, dt {DT}): overshoot {:.2} % vs {:.2} %, rise {rise_m:.4} s vs {rise_d:.4} s ({:+.1} %)",
+        "plain PD, full Aerosonde roll step (wn {wn}, zeta {zeta_default}, dt {DT_STEP}): overshoot {:.2} % vs {:.2} %, rise {rise_m:.4} s vs {rise_d:.4} s ({:+.1} %)",
         100.0 * os_m,
         100.0 * os_d,
         100.0 * (rise_m / rise_d - 1.0)
     );
     println!("{msg}");
     assert!(
-        (rise_m / rise_d - 1.0).abs() <= 0.10 && os_m < 2.5 * os_d,
+        (rise_m / rise_d - 1.0).abs() <= 0.10 && os_m > 1.15 * os_d,
         "{msg}"
     );
 }

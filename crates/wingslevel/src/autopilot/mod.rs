@@ -10,12 +10,19 @@
 //! - rudder `delta_r = delta_r* + kappa (kp_psi wrap(psi_c - psi) - kd_psi r) +
 //!   (1 - kappa) delta_r_aotc`, with `psi_c = chi_c` (eq:gen81) and `delta_r_aotc` a yaw
 //!   damper or a sideslip hold.
+//!
+//! With `moment_compensation` on, the aileron and rudder also cancel the modelled lateral
+//! disturbance moments (sideslip, cross-rate and cross-control terms) that the roll model
+//! and eq:gen51 leave out, so both loops fly the second-order responses they were designed
+//! for (see [`compensation`]).
 
+pub mod compensation;
 pub mod gains;
 pub mod longitudinal;
 pub mod pid;
 pub mod slew;
 
+pub use compensation::MomentCompensation;
 pub use gains::Gains;
 pub use slew::SlewConfig;
 
@@ -60,6 +67,12 @@ pub struct AutopilotConfig {
     /// `psi_c = chi_c - (chi - psi)`, removing the measured course-heading difference (an
     /// option beyond the paper, see physics.md's design notes).
     pub course_compensation: bool,
+    /// Cancel the lateral disturbance moments `d_phi` and `d_psi` (dihedral and
+    /// weathercock sideslip terms, cross-rate and cross-control terms) by aileron and
+    /// rudder feed-forward, so the roll loop and the RATC heading loop see the plants of
+    /// their designs (eq:gen51 with `d_psi` = 0). Off in the paper's scheme. The rudder part
+    /// is scaled by `kappa`: the AOTC rudder law is left as designed.
+    pub moment_compensation: bool,
 }
 
 impl AutopilotConfig {
@@ -72,6 +85,7 @@ impl AutopilotConfig {
             theta_max: 20f64.to_radians(),
             slew: None,
             course_compensation: false,
+            moment_compensation: false,
         }
     }
 
@@ -208,6 +222,7 @@ pub struct Autopilot {
     washout: Washout,
     lon: Longitudinal,
     slew: Slew,
+    compensation: Option<MomentCompensation>,
 }
 
 impl Autopilot {
@@ -244,6 +259,11 @@ impl Autopilot {
             washout: Washout::default(),
             lon: Longitudinal::default(),
             slew: Slew::default(),
+            compensation: if cfg.moment_compensation {
+                Some(MomentCompensation::new(params)?)
+            } else {
+                None
+            },
         })
     }
 
@@ -319,10 +339,7 @@ impl Autopilot {
         } else {
             0.0
         };
-        let delta_a = sat(
-            self.trim.delta_a + g.roll_kp * e_phi - g.roll_kd * m.p + roll_i,
-            self.delta_a_max,
-        );
+        let u_a = g.roll_kp * e_phi - g.roll_kd * m.p + roll_i;
 
         // Rudder: heading PD share plus the AOTC rudder share.
         let psi_c = if self.cfg.course_compensation {
@@ -357,10 +374,16 @@ impl Autopilot {
         } else {
             0.0
         };
-        let delta_r = sat(
-            self.trim.delta_r + kappa * r_ratc + (1.0 - kappa) * r_aotc,
-            self.delta_r_max,
-        );
+        let u_r = kappa * r_ratc + (1.0 - kappa) * r_aotc;
+        let (u_a, u_r) = match &self.compensation {
+            Some(mc) => {
+                let c = mc.apply(u_a, u_r, kappa, m);
+                (c.delta_a, c.delta_r)
+            }
+            None => (u_a, u_r),
+        };
+        let delta_a = sat(self.trim.delta_a + u_a, self.delta_a_max);
+        let delta_r = sat(self.trim.delta_r + u_r, self.delta_r_max);
 
         let lon = self.lon.update(
             g,
