@@ -402,6 +402,31 @@ fn ratc_heading_step_matches_designed_second_order() {
         let name = format!("RATC heading, full Aerosonde, moment compensation, dt {dt}");
         check_step(&name, wn, zeta, &t, &psi, HEADING_STEP, 0.10);
     }
+    // The default design (zeta 0.9, overshoot 0.15 %): the rise time, and no real overshoot.
+    let spec = DesignSpec::default().heading;
+    let (t, psi, _) = heading_step(
+        AircraftParams::aerosonde(),
+        DT,
+        spec.omega_n,
+        spec.zeta,
+        compensated,
+    );
+    let (os_d, rise_d) = second_order_metrics(spec.omega_n, spec.zeta);
+    let (os_m, rise_m) = step_metrics(&t, &psi, HEADING_STEP);
+    let msg = format!(
+        "RATC heading, default design (wn {}, zeta {}), moment compensation, dt {DT}: overshoot {:.2} % vs {:.2} %, rise {rise_m:.4} s vs {rise_d:.4} s ({:+.1} %)",
+        spec.omega_n,
+        spec.zeta,
+        100.0 * os_m,
+        100.0 * os_d,
+        100.0 * (rise_m / rise_d - 1.0)
+    );
+    println!("{msg}");
+    assert!(
+        (rise_m / rise_d - 1.0).abs() <= 0.10 && os_m < 0.01,
+        "{msg}"
+    );
+
     let (t, psi, _) = heading_step(
         aerosonde_decoupled(),
         DT_STEP,
