@@ -109,6 +109,18 @@ def test_compare_job_runs_and_reports_ratios(tmp_path) -> None:
     assert "Minion" in (tmp_path / "tables.txt").read_text()
 
 
+def test_compare_cli_states_conditions_and_ratc_options(tmp_path, capsys) -> None:
+    from wingslevel import compare
+
+    argv = ["--out", str(tmp_path), "--seeds", "1", "--wind", "2", "--gusts", "none"]
+    assert compare.main([*argv, "--quiet", "--moment-compensation"]) == 0
+    text = capsys.readouterr().out
+    assert "2 m/s wind from the west, no Dryden gusts" in text
+    assert "RATC options beyond the paper: moment_compensation" in text
+    with pytest.raises(SystemExit):
+        compare.main([*argv, "--seeds", "0"])
+
+
 def test_plot_and_progress_bar(aerosonde: wl.Aircraft, capsys) -> None:
     import matplotlib
 
@@ -155,3 +167,18 @@ def test_moment_compensation_flies_ratc_wings_level(aerosonde: wl.Aircraft) -> N
     assert c.roll_rms_deg < 0.25 * p.roll_rms_deg, (p.roll_rms_deg, c.roll_rms_deg)
     assert c.img450_rms_m < 0.5 * p.img450_rms_m, (p.img450_rms_m, c.img450_rms_m)
     assert float(np.max(np.abs(comp.lateral_error))) < 80.0  # the RATC tube
+
+
+def test_moment_compensation_saturates_the_weak_sideforce_rudder() -> None:
+    # Finding, asserted so that a change shows up: with a third of the Aerosonde's side
+    # force the RATC turns need 30-45 deg of sideslip; cancelling the weathercock moment
+    # then asks for more rudder than there is, and the track is lost on the rectangle.
+    ac = wl.Aircraft.preset("aerosonde_weak_sideforce")
+    plan = wl.plans.rectangle()
+    plain = fly(ac, wl.autopilots.ratc(), plan)
+    comp = fly(ac, wl.autopilots.ratc(moment_compensation=True), plan)
+    limit = ac.delta_r_max
+    sat = [float(np.mean(np.abs(r.to_pandas().delta_r) >= limit - 1e-9)) for r in (plain, comp)]
+    assert sat[1] > 0.25 > sat[0], sat
+    lat = [float(np.std(r.lateral_error)) for r in (plain, comp)]
+    assert lat[1] > 2.0 * lat[0], lat

@@ -71,7 +71,11 @@ def blended(
         the second-order responses they were designed for. Without it the weathercock
         moment stalls a heading step of the full Aerosonde near 70-90 % of the command
         (see :func:`wingslevel.design.ratc_lateral_closed_loop`). The rudder part is scaled
-        by ``kappa``; the AOTC rudder law is left as designed. An option beyond the paper.
+        by ``kappa``; the AOTC rudder law is left as designed. An option beyond the paper,
+        and not for every airframe: it also removes the weathercock's natural sideslip
+        stiffness, and on ``aerosonde_weak_sideforce`` (RATC turns need 30-45 deg of
+        sideslip) the rudder saturates for a third or more of the rectangle and the
+        lateral error reaches 190 m.
     gains : mapping, optional
         Explicit gains (names as in ``spec.gains(aircraft)``); loops not named are zero.
     name : str, optional

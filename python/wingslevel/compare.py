@@ -81,6 +81,12 @@ class CompareResult:
         One representative pair of flights per plan (first seed), for plotting.
     aircraft : str
         The airframe flown.
+    wind_mps : float
+        Steady wind from the west, m/s.
+    gusts : str
+        Dryden intensity.
+    ratc_options : tuple of str
+        Options beyond the paper given to RATC (empty: the paper's scheme).
     """
 
     per_seed: pd.DataFrame
@@ -89,6 +95,9 @@ class CompareResult:
     flights: dict[str, list[FlightResult]]
     plans: dict[str, wl.Plan]
     aircraft: str
+    wind_mps: float = 3.0
+    gusts: str = "light"
+    ratc_options: tuple[str, ...] = ()
 
 
 def run_compare(
@@ -99,6 +108,9 @@ def run_compare(
     agl: Sequence[float] = (150.0, 450.0),
     dt: float = 0.01,
     progress: bool | None = None,
+    *,
+    course_compensation: bool = False,
+    moment_compensation: bool = False,
 ) -> CompareResult:
     """Fly the three plans with AOTC and RATC for every seed and tabulate.
 
@@ -118,6 +130,9 @@ def run_compare(
         Step, s.
     progress : bool or None
         Show a tqdm bar (None: only on a terminal).
+    course_compensation, moment_compensation : bool
+        Fly RATC with these options beyond the paper (see
+        :func:`wingslevel.autopilots.blended`); off by default, which is the paper's scheme.
 
     Returns
     -------
@@ -131,7 +146,12 @@ def run_compare(
         "2": wl.plans.circle(),
         "3": wl.plans.rectangle(),
     }
-    controllers = {"AOTC": wl.autopilots.aotc(), "RATC": wl.autopilots.ratc()}
+    options = {
+        "course_compensation": course_compensation,
+        "moment_compensation": moment_compensation,
+    }
+    ratc = wl.autopilots.ratc(**options)
+    controllers = {"AOTC": wl.autopilots.aotc(), "RATC": ratc}
     jobs = [(f, c, s) for f in plans for c in controllers for s in seeds]
     sims = [
         wl.Simulator(
@@ -205,7 +225,17 @@ def run_compare(
         if "img450_rms_m_paper" in a:
             row["img450_rms_paper"] = a.img450_rms_m_paper / b.img450_rms_m_paper
         ratio_rows.append(row)
-    return CompareResult(per_seed, table, pd.DataFrame(ratio_rows), flights, plans, aircraft)
+    return CompareResult(
+        per_seed,
+        table,
+        pd.DataFrame(ratio_rows),
+        flights,
+        plans,
+        aircraft,
+        float(wind_mps),
+        gusts,
+        tuple(k for k, on in options.items() if on),
+    )
 
 
 def format_tables(res: CompareResult) -> str:
@@ -228,8 +258,14 @@ def format_tables(res: CompareResult) -> str:
     out = io.StringIO()
     out.write(
         f"Airframe: {res.aircraft} (stands in for the paper's Minion: smaller side force)\n"
-        "Conditions: 150 m AGL, 3 m/s wind from the west, light Dryden gusts, "
-        f"{res.per_seed.seed.nunique()} seeds; paper sign convention (eq:FOVerror1)\n\n"
+        f"Conditions: 150 m AGL, {res.wind_mps:g} m/s wind from the west, "
+        f"{'no' if res.gusts == 'none' else res.gusts} Dryden gusts, "
+        f"{res.per_seed.seed.nunique()} seeds; paper sign convention (eq:FOVerror1)\n"
+        + (
+            f"RATC options beyond the paper: {', '.join(res.ratc_options)}\n\n"
+            if res.ratc_options
+            else "RATC as in the paper (psi_c = chi_c, no compensation)\n\n"
+        )
     )
     hdr = f"{'flight':<18}{'':5}{'img 150 m':>18}{'img 450 m':>18}{'rms450':>8}{'lateral':>18}{'roll':>18}{'beta':>18}\n"
     out.write("Simulated (mean over seeds)  |  paper\n")
@@ -325,11 +361,27 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--wind", type=float, default=3.0, help="wind from the west, m/s")
     ap.add_argument("--gusts", default="light", choices=["none", "light", "moderate"])
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    ap.add_argument(
+        "--course-compensation",
+        action="store_true",
+        help="RATC commands psi_c = chi_c - (chi - psi) (beyond the paper)",
+    )
+    ap.add_argument(
+        "--moment-compensation",
+        action="store_true",
+        help="RATC cancels the sideslip and cross moments by feed-forward (beyond the paper)",
+    )
     a = ap.parse_args(argv)
     if a.seeds < 1:
         ap.error("--seeds must be >= 1")
     res = run_compare(
-        a.aircraft, list(range(1, a.seeds + 1)), a.wind, a.gusts, progress=not a.quiet and None
+        a.aircraft,
+        list(range(1, a.seeds + 1)),
+        a.wind,
+        a.gusts,
+        progress=not a.quiet and None,
+        course_compensation=a.course_compensation,
+        moment_compensation=a.moment_compensation,
     )
     print(format_tables(res))
     files = write_outputs(res, a.out)

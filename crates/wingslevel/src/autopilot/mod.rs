@@ -71,7 +71,10 @@ pub struct AutopilotConfig {
     /// weathercock sideslip terms, cross-rate and cross-control terms) by aileron and
     /// rudder feed-forward, so the roll loop and the RATC heading loop see the plants of
     /// their designs (eq:gen51 with `d_psi` = 0). Off in the paper's scheme. The rudder part
-    /// is scaled by `kappa`: the AOTC rudder law is left as designed.
+    /// is scaled by `kappa`: the AOTC rudder law is left as designed. It also removes the
+    /// weathercock's natural sideslip stiffness: on an airframe with little side force
+    /// (`aerosonde_weak_sideforce`), whose RATC turns need 30-45 deg of sideslip, the
+    /// rudder saturates for a third or more of the rectangle and the track is lost.
     pub moment_compensation: bool,
 }
 
