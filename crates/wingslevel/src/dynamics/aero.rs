@@ -46,12 +46,21 @@ impl AirData {
 /// The stall blending function sigma(alpha) of physics.md (0 attached, 1 flat plate).
 #[inline]
 pub fn stall_sigma(p: &AircraftParams, alpha: f64) -> f64 {
-    let m = p.stall.m;
-    let a0 = p.stall.alpha0;
+    stall_sigma_folded(
+        p.stall.m,
+        p.stall.alpha0,
+        (2.0 * p.stall.m * p.stall.alpha0).exp(),
+        alpha,
+    )
+}
+
+/// [`stall_sigma`] with `exp_2ma0 = exp(2 M alpha0)`, a constant of the aircraft, given.
+#[inline]
+fn stall_sigma_folded(m: f64, a0: f64, exp_2ma0: f64, alpha: f64) -> f64 {
     // e1 = exp(-M (alpha - alpha0)) = exp(2 M alpha0) / e2: one exponential instead of two.
     // For |alpha| <= pi and M alpha0 <= ~300 every term stays inside f64 range.
     let e2 = (m * (alpha + a0)).exp();
-    let e1 = (2.0 * m * a0).exp() / e2;
+    let e1 = exp_2ma0 / e2;
     (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2))
 }
 
@@ -81,6 +90,8 @@ pub struct AeroModel {
     quarter_rho_s: f64,
     /// `1 / (pi e AR)`.
     inv_pi_e_ar: f64,
+    /// `exp(2 M alpha0)` of the stall blend.
+    exp_2ma0: f64,
 }
 
 impl AeroModel {
@@ -91,6 +102,7 @@ impl AeroModel {
             half_rho_s: 0.5 * rho * p.geometry.s,
             quarter_rho_s: 0.25 * rho * p.geometry.s,
             inv_pi_e_ar: 1.0 / (std::f64::consts::PI * p.air.e * ar),
+            exp_2ma0: (2.0 * p.stall.m * p.stall.alpha0).exp(),
         }
     }
 
@@ -120,7 +132,7 @@ impl AeroModel {
             alpha.sin_cos()
         };
 
-        let sigma = stall_sigma(p, alpha);
+        let sigma = stall_sigma_folded(p.stall.m, p.stall.alpha0, self.exp_2ma0, alpha);
         let lin = p.lift.c_l_0 + p.lift.c_l_alpha * alpha;
         let c_l = (1.0 - sigma) * lin + sigma * 2.0 * alpha.signum() * sa * sa * ca;
         let c_d = p.drag.c_d_p + lin * lin * self.inv_pi_e_ar;
