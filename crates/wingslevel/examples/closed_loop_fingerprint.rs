@@ -4,7 +4,7 @@
 //! timing of a 10-minute flight. Used to check that optimisations change no bit, and as a
 //! small binary to profile (`valgrind --tool=callgrind`).
 //!
-//! `cargo run --release -p wingslevel --example closed_loop_fingerprint [seconds]`
+//! `cargo run --release -p wingslevel --example closed_loop_fingerprint [seconds [profile | profile-gusty]]`
 
 use nalgebra::{Vector2, Vector3};
 use std::hash::Hasher;
@@ -74,15 +74,16 @@ fn main() {
         .nth(1)
         .map(|a| a.parse().unwrap())
         .unwrap_or(0.0);
-    let profile = std::env::args().nth(2).as_deref() == Some("profile");
-    if profile {
-        // one flight only, for callgrind
-        let mut s = sim(
-            AutopilotConfig::ratc(),
-            &circle_plan(None),
-            WindModel::calm(),
-            0,
-        );
+    let mode = std::env::args().nth(2);
+    if let Some(mode @ ("profile" | "profile-gusty")) = mode.as_deref() {
+        // one flight only, for callgrind: calm, or 3 m/s from the west + light gusts
+        let wind = if mode == "profile" {
+            WindModel::calm()
+        } else {
+            WindModel::from_table(Vector3::new(0.0, 3.0, 0.0), GustIntensity::Light, 150.0, 1)
+                .unwrap()
+        };
+        let mut s = sim(AutopilotConfig::ratc(), &circle_plan(None), wind, 0);
         let (h, _) = s.run(secs, true, 1).unwrap();
         println!("{} samples", h.len());
         return;

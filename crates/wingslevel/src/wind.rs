@@ -254,15 +254,40 @@ const LAT_GAIN: f64 = 1.224_744_871_391_589;
 /// to double precision); also avoids `0 * inf` for absurd steps.
 const H_FORGET: f64 = 50.0;
 
+/// `e^{-h}` for `h >= 0`, and exactly 0 from [`H_FORGET`] on: the decay of every filter.
+#[inline]
+fn decay(h: f64) -> f64 {
+    if h >= H_FORGET { 0.0 } else { (-h).exp() }
+}
+
 /// Exact discretisation of the time-normalised first-order filter over `h = a dt >= 0`:
 /// returns `(phi, q)` with `phi = e^{-h}`, `q = 1 - e^{-2h}`.
+#[cfg(test)]
 fn first_order(h: f64) -> (f64, f64) {
+    first_order_e(h, decay(h))
+}
+
+/// [`first_order`] with `e = decay(h)` given.
+#[inline]
+fn first_order_e(h: f64, e: f64) -> (f64, f64) {
     if h >= H_FORGET {
         (0.0, 1.0)
     } else {
-        ((-h).exp(), -(-2.0 * h).exp_m1())
+        (e, -(-2.0 * h).exp_m1())
     }
 }
+
+/// `1 / j` for `j` = 0..64 (entry 0 unused): the series of [`second_order_q`] multiplies
+/// by these instead of dividing (a division costs several multiplications' time).
+const INV: [f64; 64] = {
+    let mut t = [0.0; 64];
+    let mut j = 1;
+    while j < 64 {
+        t[j] = 1.0 / j as f64;
+        j += 1;
+    }
+    t
+};
 
 /// `2 int_0^h s^k e^{-2s} ds` for k = 0, 1, 2 (the discrete noise covariance entries of
 /// the second-order filter), accurate for every `h >= 0`.
@@ -272,20 +297,23 @@ fn second_order_q(h: f64) -> [f64; 3] {
     }
     if h < 0.5 {
         // Alternating series 2 sum_n (-2)^n h^(n+k+1) / (n! (n+k+1)); no cancellation for
-        // small h, where the closed forms lose digits.
+        // small h, where the closed forms lose digits. The three k share
+        // p_n = 2 (-2h)^n / n!: term (k, n) = p_n h^(k+1) / (n+k+1). Summed until every
+        // new term is below 1e-18 of its sum.
+        let hk = [h, h * h, h * h * h];
         let mut q = [0.0; 3];
-        for (k, qk) in q.iter_mut().enumerate() {
-            let mut c = 2.0 * h.powi(k as i32 + 1); // 2 (-2h)^n h^(k+1) / n!
-            let mut sum = 0.0;
-            for n in 0..60 {
-                let term = c / (n + k + 1) as f64;
-                sum += term;
-                if term.abs() <= 1e-18 * sum.abs() {
-                    break;
-                }
-                c *= -2.0 * h / (n + 1) as f64;
+        let mut p = 2.0;
+        for n in 0..60 {
+            let mut done = true;
+            for k in 0..3 {
+                let term = p * hk[k] * INV[n + k + 1];
+                q[k] += term;
+                done &= term.abs() <= 1e-18 * q[k].abs();
             }
-            *qk = sum;
+            if done {
+                break;
+            }
+            p *= -2.0 * h * INV[n + 1];
         }
         q
     } else {
@@ -415,34 +443,59 @@ impl DrydenGusts {
             0.0
         };
         let [ru, rv, rw] = &mut self.rngs;
-
-        step_longitudinal(&mut self.x_u, s / self.params.l_u, normal(ru));
-        step_lateral(&mut self.x_v, s / self.params.l_v, normal(rv), normal(rv));
-        step_lateral(&mut self.x_w, s / self.params.l_w, normal(rw), normal(rw));
+        let p = &self.params;
+        let (hu, hv, hw) = (s / p.l_u, s / p.l_v, s / p.l_w);
+        // The book's rows have L_u = L_v (low altitude) or all three equal (medium): equal
+        // h give bitwise equal decays and covariances, worked out once.
+        let ev = decay(hv);
+        let eu = if hu.to_bits() == hv.to_bits() {
+            ev
+        } else {
+            decay(hu)
+        };
+        let lv = cholesky2(second_order_q(hv));
+        let (ew, lw) = if hw.to_bits() == hv.to_bits() {
+            (ev, lv)
+        } else {
+            (decay(hw), cholesky2(second_order_q(hw)))
+        };
+        step_longitudinal_e(&mut self.x_u, hu, eu, normal(ru));
+        step_lateral_e(&mut self.x_v, hv, ev, lv, normal(rv), normal(rv));
+        step_lateral_e(&mut self.x_w, hw, ew, lw, normal(rw), normal(rw));
         self.gust_body()
     }
 }
 
 /// One exact step of the time-normalised first-order (u) filter over `h = a dt`.
+#[cfg(test)]
 fn step_longitudinal(x: &mut f64, h: f64, n: f64) {
+    step_longitudinal_e(x, h, decay(h), n);
+}
+
+/// [`step_longitudinal`] with `e = decay(h)` given.
+#[inline]
+fn step_longitudinal_e(x: &mut f64, h: f64, e: f64, n: f64) {
     if h.is_nan() || h <= 0.0 {
         return;
     }
-    let (phi, q) = first_order(h);
+    let (phi, q) = first_order_e(h, e);
     *x = phi * *x + q.sqrt() * n;
 }
 
 /// One exact step of the time-normalised second-order (v or w) filter over `h = a dt`.
+#[cfg(test)]
 fn step_lateral(x: &mut [f64; 2], h: f64, n1: f64, n2: f64) {
+    step_lateral_e(x, h, decay(h), cholesky2(second_order_q(h)), n1, n2);
+}
+
+/// [`step_lateral`] with `e = decay(h)` and `l = cholesky2(second_order_q(h))` given.
+#[inline]
+fn step_lateral_e(x: &mut [f64; 2], h: f64, e: f64, l: (f64, f64, f64), n1: f64, n2: f64) {
     if h.is_nan() || h <= 0.0 {
         return;
     }
-    let (e, hh) = if h >= H_FORGET {
-        (0.0, 0.0)
-    } else {
-        ((-h).exp(), h)
-    };
-    let (l11, l21, l22) = cholesky2(second_order_q(h));
+    let hh = if h >= H_FORGET { 0.0 } else { h };
+    let (l11, l21, l22) = l;
     let x1 = e * x[0];
     let x2 = e * (hh * x[0] + x[1]);
     x[0] = x1 + l11 * n1;

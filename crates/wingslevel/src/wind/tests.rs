@@ -178,6 +178,39 @@ fn discrete_noise_covariance_is_the_exact_integral() {
     assert!((l22 * l22 / (h * h * h / 6.0) - 1.0).abs() < 1e-5, "{l22}");
 }
 
+/// The series of `second_order_q` as it was first written (two divisions per term, one
+/// pass per k): the division-free single pass agrees with it to a few ulp.
+#[test]
+fn noise_covariance_series_matches_the_divided_form() {
+    let reference = |h: f64| {
+        let mut q = [0.0; 3];
+        for (k, qk) in q.iter_mut().enumerate() {
+            let mut c = 2.0 * h.powi(k as i32 + 1);
+            let mut sum = 0.0;
+            for n in 0..60 {
+                let term = c / (n + k + 1) as f64;
+                sum += term;
+                if term.abs() <= 1e-18 * sum.abs() {
+                    break;
+                }
+                c *= -2.0 * h / (n + 1) as f64;
+            }
+            *qk = sum;
+        }
+        q
+    };
+    let mut worst = 0.0f64;
+    for i in 0..20_000 {
+        // log-spaced 1e-9 .. 0.5
+        let h = 1e-9 * (0.5e9f64).powf(i as f64 / 20_000.0);
+        let (a, b) = (second_order_q(h), reference(h));
+        for k in 0..3 {
+            worst = worst.max((a[k] - b[k]).abs() / b[k]);
+        }
+    }
+    assert!(worst < 1e-15, "worst relative difference {worst:e}");
+}
+
 /// `P = Phi P Phi^T + Q` with the continuous stationary covariance for every step: the
 /// discrete output variance is sigma^2 exactly, whatever `dt`.
 #[test]
