@@ -10,6 +10,17 @@ pub fn rk4<const N: usize>(
     dt: f64,
 ) -> SVector<f64, N> {
     let k1 = f(x);
+    rk4_from(f, x, k1, dt)
+}
+
+/// [`rk4`] with the first stage `k1 = f(x)` already evaluated.
+#[inline]
+pub fn rk4_from<const N: usize>(
+    f: impl Fn(&SVector<f64, N>) -> SVector<f64, N>,
+    x: &SVector<f64, N>,
+    k1: SVector<f64, N>,
+    dt: f64,
+) -> SVector<f64, N> {
     let k2 = f(&(x + k1 * (0.5 * dt)));
     let k3 = f(&(x + k2 * (0.5 * dt)));
     let k4 = f(&(x + k3 * dt));

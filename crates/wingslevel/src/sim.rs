@@ -184,6 +184,8 @@ struct GuideCache {
 /// course (functions of the state alone) and the air data in the wind of that step.
 #[derive(Debug, Clone, Copy)]
 struct Cache {
+    /// Rotation body to NED of the state.
+    r_bi: Matrix3<f64>,
     kin: Kinematics,
     air: AirData,
     wind: Vector3<f64>,
@@ -340,7 +342,10 @@ impl Simulator {
         // What depends on the state alone (attitude, course) was worked out at the end of
         // the previous step for the same state; so were the air data in that step's wind,
         // reused when this step's wind is bitwise the same (always, without gusts).
-        let r_bi = state::rotation_body_to_ned(&self.x);
+        let r_bi = match &self.cache {
+            Some(c) => c.r_bi,
+            None => state::rotation_body_to_ned(&self.x),
+        };
         let uvw = Vector3::new(self.x[state::U], self.x[state::V], self.x[state::W]);
         let wind = if self.wind.gusts.is_some() {
             // The gust filters need only the airspeed in the steady wind.
@@ -382,7 +387,10 @@ impl Simulator {
             Some(f) => f(&out.inputs),
             None => out.inputs,
         };
-        let next = self.dynamics.step(&self.x, &inputs, &wind);
+        // `air` is exactly what the first RK4 stage would form (same state, rotation, wind).
+        let next = self
+            .dynamics
+            .step_from(&self.x, &r_bi, &air, &inputs, &wind);
         self.t += dt;
         if !next.iter().all(|v| v.is_finite()) {
             self.cache = None;
@@ -397,6 +405,7 @@ impl Simulator {
         let air1 = air_data_r(&self.x, &r1, &wind);
         let kin1 = Kinematics::of(&self.x, &r1);
         self.cache = Some(Cache {
+            r_bi: r1,
             kin: kin1,
             air: air1,
             wind,

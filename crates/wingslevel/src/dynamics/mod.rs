@@ -8,7 +8,7 @@ pub mod rigid_body;
 pub use aero::AirData;
 
 use crate::error::{Error, Result};
-use crate::integrate::rk4;
+use crate::integrate::{rk4, rk4_from};
 use crate::params::AircraftParams;
 use crate::state::{self, Inputs, State};
 use nalgebra::Matrix3;
@@ -118,6 +118,19 @@ impl Dynamics {
     ) -> ForcesMoments {
         let uvw = Vector3::new(x[state::U], x[state::V], x[state::W]);
         let air = AirData::from_body_air_velocity(uvw - r_bi.transpose() * wind_ned);
+        self.forces_moments_ra(x, r_bi, &air, u)
+    }
+
+    /// [`Dynamics::forces_moments_r`] with the air data of `x` in the wind also formed.
+    #[inline]
+    fn forces_moments_ra(
+        &self,
+        x: &State,
+        r_bi: &Matrix3<f64>,
+        air: &AirData,
+        u: &Inputs,
+    ) -> ForcesMoments {
+        let air = *air;
         let pqr = Vector3::new(x[state::P], x[state::Q], x[state::R]);
         let (fa, ma) = self.aero.forces_moments(&self.params, &air, &pqr, u);
         let (thrust, torque) = self.prop.thrust_torque(air.va, u.delta_t);
@@ -147,6 +160,34 @@ impl Dynamics {
         let mut next = rk4(
             |s: &SVector<f64, 13>| self.derivatives(s, u, wind_ned),
             x,
+            self.dt,
+        );
+        normalize_quat(&mut next);
+        next
+    }
+
+    /// [`Dynamics::step`] with `r_bi`, the rotation body to NED of `x`
+    /// ([`state::rotation_body_to_ned`]), and `air`, the air data of `x` in `wind_ned`
+    /// ([`Dynamics::air_data`]), already formed (the closed loop has them). They are used
+    /// for the first RK4 stage; given exactly those values the result is bit-identical to
+    /// [`Dynamics::step`].
+    #[inline]
+    pub fn step_from(
+        &self,
+        x: &State,
+        r_bi: &Matrix3<f64>,
+        air: &AirData,
+        u: &Inputs,
+        wind_ned: &Vector3<f64>,
+    ) -> State {
+        let fm = self.forces_moments_ra(x, r_bi, air, u);
+        let k1 = self
+            .body
+            .derivatives_with_rotation(x, r_bi, &fm.force, &fm.moment);
+        let mut next = rk4_from(
+            |s: &SVector<f64, 13>| self.derivatives(s, u, wind_ned),
+            x,
+            k1,
             self.dt,
         );
         normalize_quat(&mut next);
