@@ -60,8 +60,15 @@ fn stall_sigma_folded(m: f64, a0: f64, exp_2ma0: f64, alpha: f64) -> f64 {
     // e1 = exp(-M (alpha - alpha0)) = exp(2 M alpha0) / e2: one exponential instead of two.
     // For |alpha| <= pi and M alpha0 <= ~300 every term stays inside f64 range.
     let e2 = (m * (alpha + a0)).exp();
-    let e1 = exp_2ma0 / e2;
-    (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2))
+    if e2 < 1e150 && exp_2ma0 < 1e150 {
+        // Numerator and denominator times e2: (e2 + K + e2^2) / ((e2 + K) (1 + e2)) with
+        // K = exp(2 M alpha0), one division on the critical path instead of two.
+        (e2 + exp_2ma0 + e2 * e2) / ((e2 + exp_2ma0) * (1.0 + e2))
+    } else {
+        // Far beyond stall (or an extreme M alpha0): e2^2 could overflow.
+        let e1 = exp_2ma0 / e2;
+        (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2))
+    }
 }
 
 /// Lift coefficient C_L(alpha) with stall blending.
@@ -127,7 +134,8 @@ impl AeroModel {
         // sin and cos of alpha = atan2(w_r, u_r) straight from the velocity components.
         let uw = (air.v_air.x * air.v_air.x + air.v_air.z * air.v_air.z).sqrt();
         let (sa, ca) = if uw > 0.0 && va >= VA_MIN {
-            (air.v_air.z / uw, air.v_air.x / uw)
+            let inv_uw = 1.0 / uw;
+            (air.v_air.z * inv_uw, air.v_air.x * inv_uw)
         } else {
             alpha.sin_cos()
         };
@@ -183,4 +191,43 @@ pub fn aero_forces_moments(
     u: &Inputs,
 ) -> (Vector3<f64>, Vector3<f64>) {
     AeroModel::new(p, ar).forces_moments(p, air, pqr, u)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The blend as physics.md writes it, with two exponentials and two divisions.
+    fn sigma_textbook(p: &AircraftParams, alpha: f64) -> f64 {
+        let (m, a0) = (p.stall.m, p.stall.alpha0);
+        let e1 = (-m * (alpha - a0)).exp();
+        let e2 = (m * (alpha + a0)).exp();
+        (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2))
+    }
+
+    #[test]
+    fn stall_sigma_matches_the_textbook_form() {
+        // M (|alpha| + alpha0) must stay below ~709 (exp overflow, both forms).
+        let mut p = AircraftParams::aerosonde();
+        for m in [p.stall.m, 5.0, 150.0] {
+            p.stall.m = m;
+            let mut worst = 0.0f64;
+            for i in 0..=20_000 {
+                let alpha = -std::f64::consts::PI + i as f64 * (std::f64::consts::TAU / 20_000.0);
+                let (a, b) = (stall_sigma(&p, alpha), sigma_textbook(&p, alpha));
+                assert!(
+                    a.is_finite() && (0.0..=1.0).contains(&a),
+                    "M {m}, alpha {alpha}: {a}"
+                );
+                worst = worst.max((a - b).abs() / b.max(f64::MIN_POSITIVE));
+            }
+            // exp(x) amplifies the rounding of its argument x ~ M alpha by |x|: the two forms
+            // round their arguments differently, so the bound grows with M.
+            let bound = 4e-16 * (1.0 + m * (std::f64::consts::PI + p.stall.alpha0));
+            assert!(
+                worst < bound,
+                "M = {m}: worst relative difference {worst:e}"
+            );
+        }
+    }
 }

@@ -11,6 +11,9 @@ use nalgebra::{Matrix3, Vector3};
 pub struct RigidBody {
     /// Mass, kg.
     pub m: f64,
+    /// `1 / m`, 1/kg: the stepper multiplies by it (a division is several times slower and
+    /// lies on the critical path of every RK4 stage).
+    pub inv_m: f64,
     /// Inertia tensor J.
     pub j: Matrix3<f64>,
     /// Its inverse.
@@ -26,6 +29,7 @@ impl RigidBody {
             .expect("validated inertia tensors are invertible");
         RigidBody {
             m: p.mass.m,
+            inv_m: 1.0 / p.mass.m,
             j,
             j_inv,
         }
@@ -52,7 +56,7 @@ impl RigidBody {
         let w = Vector3::new(x[state::P], x[state::Q], x[state::R]);
         let pos_dot = r_bi * uvw;
         // eq:gen1: m vdot = F + m (rv - qw, pw - ru, qu - pv) = F - m omega x v.
-        let vel_dot = f / self.m - w.cross(&uvw);
+        let vel_dot = f * self.inv_m - w.cross(&uvw);
         // eq:gen2: J omegadot = M - omega x (J omega).
         let w_dot = self.j_inv * (mom - w.cross(&(self.j * w)));
         let (e0, e1, e2, e3) = (x[state::E0], x[state::E1], x[state::E2], x[state::E3]);
