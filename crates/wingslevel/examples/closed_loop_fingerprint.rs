@@ -180,21 +180,27 @@ fn main() {
     }
     println!("TOTAL {:016x}", total.finish());
     if secs > 0.0 {
+        // Best of 7, alternating every-step recording and one sample a second, so that
+        // the recording's share is measured in the same run.
         let mut s = sim(AutopilotConfig::ratc(), &circle(None), WindModel::calm(), 0);
-        let mut best = f64::INFINITY;
-        for _ in 0..5 {
-            s.reset(0, None).unwrap();
-            let t0 = Instant::now();
-            let (h, _) = s.run(secs, true, 1).unwrap();
-            let el = t0.elapsed().as_secs_f64();
-            std::hint::black_box(&h);
-            best = best.min(el);
+        let mut best = [f64::INFINITY; 2];
+        for _ in 0..7 {
+            for (b, rec) in best.iter_mut().zip([1usize, 100]) {
+                s.reset(0, None).unwrap();
+                let t0 = Instant::now();
+                let (h, _) = s.run(secs, true, rec).unwrap();
+                let el = t0.elapsed().as_secs_f64();
+                std::hint::black_box(&h);
+                *b = b.min(el);
+            }
         }
         let n = (secs / 0.01).round();
-        println!(
-            "ratc circle calm {secs} s: best {:.2} ms, {:.0} ns/step",
-            best * 1e3,
-            best / n * 1e9
-        );
+        for (b, rec) in best.iter().zip([1, 100]) {
+            println!(
+                "ratc circle calm {secs} s, record_every {rec}: best {:.2} ms, {:.0} ns/step",
+                b * 1e3,
+                b / n * 1e9
+            );
+        }
     }
 }
