@@ -8,6 +8,7 @@
 //! [`CHUNK`] rows run on the current rayon pool (use `ThreadPool::install` to choose it).
 
 use crate::dynamics::Dynamics;
+use crate::dynamics::lanes::{F4, LANES, V3};
 use crate::state::{Inputs, State};
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -34,12 +35,29 @@ pub fn step_many(
     if let Some(w) = winds {
         assert_eq!(w.len(), states.len(), "one wind per State");
     }
+    let wind = |i: usize| winds.map_or_else(Vector3::zeros, |w| w[i]);
     let body = |(k, xs): (usize, &mut [State])| {
         let i0 = k * CHUNK;
-        for (j, x) in xs.iter_mut().enumerate() {
+        let mut groups = xs.chunks_exact_mut(LANES);
+        let mut j = 0;
+        for g in &mut groups {
             let i = i0 + j;
-            let w = winds.map_or_else(Vector3::zeros, |w| w[i]);
-            *x = d.step(x, &inputs[i], &w);
+            let x: [F4; 13] = std::array::from_fn(|c| F4(std::array::from_fn(|l| g[l][c])));
+            let u: [F4; 4] =
+                std::array::from_fn(|c| F4(std::array::from_fn(|l| inputs[i + l].to_array()[c])));
+            let w: V3 = std::array::from_fn(|c| F4(std::array::from_fn(|l| wind(i + l)[c])));
+            let next = d.step4(&x, &u, &w);
+            for (l, xl) in g.iter_mut().enumerate() {
+                for c in 0..13 {
+                    xl[c] = next[c].0[l];
+                }
+            }
+            j += LANES;
+        }
+        for x in groups.into_remainder() {
+            let i = i0 + j;
+            *x = d.step(x, &inputs[i], &wind(i));
+            j += 1;
         }
     };
     if states.len() <= CHUNK {
@@ -66,9 +84,26 @@ pub fn step_many_flat(d: &Dynamics, states: &mut [f64], inputs: &[f64], winds: O
     if let Some(w) = winds {
         assert_eq!(w.len(), 3 * n, "wind rows of 3 values, one per state");
     }
+    let wind = |i: usize, c: usize| winds.map_or(0.0, |w| w[3 * i + c]);
     let body = |(k, xs): (usize, &mut [f64])| {
         let i0 = k * CHUNK;
-        for (j, xrow) in xs.chunks_exact_mut(13).enumerate() {
+        let mut groups = xs.chunks_exact_mut(13 * LANES);
+        let mut j = 0;
+        for g in &mut groups {
+            let i = i0 + j;
+            let x: [F4; 13] = std::array::from_fn(|c| F4(std::array::from_fn(|l| g[13 * l + c])));
+            let u: [F4; 4] =
+                std::array::from_fn(|c| F4(std::array::from_fn(|l| inputs[4 * (i + l) + c])));
+            let w: V3 = std::array::from_fn(|c| F4(std::array::from_fn(|l| wind(i + l, c))));
+            let next = d.step4(&x, &u, &w);
+            for l in 0..LANES {
+                for c in 0..13 {
+                    g[13 * l + c] = next[c].0[l];
+                }
+            }
+            j += LANES;
+        }
+        for xrow in groups.into_remainder().chunks_exact_mut(13) {
             let i = i0 + j;
             let x = State::from_column_slice(xrow);
             let u = Inputs::from_array([
@@ -77,10 +112,9 @@ pub fn step_many_flat(d: &Dynamics, states: &mut [f64], inputs: &[f64], winds: O
                 inputs[4 * i + 2],
                 inputs[4 * i + 3],
             ]);
-            let w = winds.map_or_else(Vector3::zeros, |w| {
-                Vector3::new(w[3 * i], w[3 * i + 1], w[3 * i + 2])
-            });
+            let w = Vector3::new(wind(i, 0), wind(i, 1), wind(i, 2));
             xrow.copy_from_slice(d.step(&x, &u, &w).as_slice());
+            j += 1;
         }
     };
     if n <= CHUNK {

@@ -1,6 +1,7 @@
 //! Aerodynamic forces and moments (Beard & McLain ch. 4): lift and drag with stall
 //! blending, the lateral terms of the paper's eq:r1 and eq:r2, and the air data.
 
+use super::lanes::{F4, LANES, V3};
 use crate::params::AircraftParams;
 use crate::state::Inputs;
 use nalgebra::Vector3;
@@ -177,6 +178,73 @@ impl AeroModel {
                 + yw.c_n_delta_r * u.delta_r)
             + rs * b * b * (yw.c_n_p * pr + yw.c_n_r * rr);
         (Vector3::new(fx, fy, fz), Vector3::new(l, m, n))
+    }
+}
+
+impl AeroModel {
+    /// [`AeroModel::forces_moments`] for four aircraft in lock step (air data `va`,
+    /// `alpha`, `beta`, `v_air`, rates `pqr`, surfaces `de`, `da`, `dr`): the same
+    /// expressions, lane by lane, so each lane is bit-identical to the scalar call.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub(crate) fn forces_moments4(
+        &self,
+        p: &AircraftParams,
+        va: F4,
+        alpha: F4,
+        beta: F4,
+        v_air: &V3,
+        pqr: &V3,
+        de: F4,
+        da: F4,
+        dr: F4,
+    ) -> (V3, V3) {
+        let (b, c) = (p.geometry.b, p.geometry.c);
+        let qs = self.half_rho_s * va * va;
+        let rs = self.quarter_rho_s * va;
+        let (pr, qr, rr) = (pqr[0], pqr[1], pqr[2]);
+        let uw = (v_air[0] * v_air[0] + v_air[2] * v_air[2]).sqrt();
+        let inv_uw = 1.0 / uw;
+        let (mut sa, mut ca) = (v_air[2] * inv_uw, v_air[0] * inv_uw);
+        for i in 0..LANES {
+            if !(uw.0[i] > 0.0 && va.0[i] >= VA_MIN) {
+                (sa.0[i], ca.0[i]) = alpha.0[i].sin_cos();
+            }
+        }
+
+        let (m, a0, k) = (p.stall.m, p.stall.alpha0, self.exp_2ma0);
+        let e2 = (m * (alpha + a0)).map(f64::exp);
+        let mut sigma = (e2 + k + e2 * e2) / ((e2 + k) * (1.0 + e2));
+        for i in 0..LANES {
+            if !(e2.0[i] < 1e150 && k < 1e150) {
+                sigma.0[i] = stall_sigma_folded(m, a0, k, alpha.0[i]);
+            }
+        }
+        let lin = p.lift.c_l_0 + p.lift.c_l_alpha * alpha;
+        let c_l = (1.0 - sigma) * lin + sigma * 2.0 * alpha.map(f64::signum) * sa * sa * ca;
+        let c_d = p.drag.c_d_p + lin * lin * self.inv_pi_e_ar;
+
+        let lift = qs * (c_l + p.lift.c_l_delta_e * de) + rs * c * p.lift.c_l_q * qr;
+        let drag = qs * (c_d + p.drag.c_d_delta_e * de) + rs * c * p.drag.c_d_q * qr;
+        let fx = -ca * drag + sa * lift;
+        let fz = -sa * drag - ca * lift;
+
+        let sf = &p.side_force;
+        let fy = qs * (sf.c_y_0 + sf.c_y_beta * beta + sf.c_y_delta_a * da + sf.c_y_delta_r * dr)
+            + rs * b * (sf.c_y_p * pr + sf.c_y_r * rr);
+        let rl = &p.roll;
+        let l = qs
+            * b
+            * (rl.c_ell_0 + rl.c_ell_beta * beta + rl.c_ell_delta_a * da + rl.c_ell_delta_r * dr)
+            + rs * b * b * (rl.c_ell_p * pr + rl.c_ell_r * rr);
+        let pm = &p.pitch;
+        let mm = qs * c * (pm.c_m_0 + pm.c_m_alpha * alpha + pm.c_m_delta_e * de)
+            + rs * c * c * pm.c_m_q * qr;
+        let yw = &p.yaw;
+        let n =
+            qs * b * (yw.c_n_0 + yw.c_n_beta * beta + yw.c_n_delta_a * da + yw.c_n_delta_r * dr)
+                + rs * b * b * (yw.c_n_p * pr + yw.c_n_r * rr);
+        ([fx, fy, fz], [l, mm, n])
     }
 }
 

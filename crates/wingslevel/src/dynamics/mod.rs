@@ -2,6 +2,7 @@
 
 pub mod aero;
 pub mod gravity;
+pub mod lanes;
 pub mod propulsion;
 pub mod rigid_body;
 
@@ -11,6 +12,7 @@ use crate::error::{Error, Result};
 use crate::integrate::{rk4, rk4_from};
 use crate::params::AircraftParams;
 use crate::state::{self, Inputs, State};
+use lanes::{F4, LANES, V3, mat_t_vec};
 use nalgebra::Matrix3;
 use nalgebra::{SVector, Vector3};
 use rigid_body::RigidBody;
@@ -212,6 +214,102 @@ impl Dynamics {
     }
 }
 
+impl Dynamics {
+    /// [`Dynamics::derivatives`] for four aircraft in lock step.
+    #[inline(always)]
+    fn derivatives4(&self, x: &[F4; 13], u: &[F4; 4], wind_ned: &V3) -> [F4; 13] {
+        use state::{E0, E1, E2, E3};
+        let (e0, e1, e2, e3) = (x[E0], x[E1], x[E2], x[E3]);
+        // `state::rotation_body_to_ned`, row-major.
+        let r = [
+            [
+                e1 * e1 + e0 * e0 - e2 * e2 - e3 * e3,
+                2.0 * (e1 * e2 - e3 * e0),
+                2.0 * (e1 * e3 + e2 * e0),
+            ],
+            [
+                2.0 * (e1 * e2 + e3 * e0),
+                e2 * e2 + e0 * e0 - e1 * e1 - e3 * e3,
+                2.0 * (e2 * e3 - e1 * e0),
+            ],
+            [
+                2.0 * (e1 * e3 - e2 * e0),
+                2.0 * (e2 * e3 + e1 * e0),
+                e3 * e3 + e0 * e0 - e1 * e1 - e2 * e2,
+            ],
+        ];
+        // `AirData::from_body_air_velocity(uvw - r^T wind)`.
+        let rtw = mat_t_vec(&r, wind_ned);
+        let v_air = [
+            x[state::U] - rtw[0],
+            x[state::V] - rtw[1],
+            x[state::W] - rtw[2],
+        ];
+        let va = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
+        let (mut alpha, mut beta) = (F4::splat(0.0), F4::splat(0.0));
+        for i in 0..LANES {
+            // As `AirData::from_body_air_velocity` (a NaN airspeed is not skipped).
+            if va.0[i] < aero::VA_MIN {
+                continue;
+            }
+            alpha.0[i] = v_air[2].0[i].atan2(v_air[0].0[i]);
+            beta.0[i] = (v_air[1].0[i] / va.0[i]).clamp(-1.0, 1.0).asin();
+        }
+        let pqr = [x[state::P], x[state::Q], x[state::R]];
+        let (fa, ma) = self.aero.forces_moments4(
+            &self.params,
+            va,
+            alpha,
+            beta,
+            &v_air,
+            &pqr,
+            u[0],
+            u[1],
+            u[2],
+        );
+        let (thrust, torque) = self.prop.thrust_torque4(va, u[3]);
+        let w = self.weight;
+        let fg = [r[2][0] * w, r[2][1] * w, r[2][2] * w];
+        let force = [
+            fa[0] + fg[0] + thrust,
+            fa[1] + fg[1] + 0.0,
+            fa[2] + fg[2] + 0.0,
+        ];
+        let moment = [ma[0] + -torque, ma[1] + 0.0, ma[2] + 0.0];
+        self.body.derivatives4(x, &r, &force, &moment)
+    }
+
+    /// [`Dynamics::step`] for four aircraft in lock step: states as 13 lanes, inputs as
+    /// `[delta_e, delta_a, delta_r, delta_t]` lanes, NED wind lanes. Every lane is
+    /// bit-identical to [`Dynamics::step`] of that aircraft alone (same operations in the
+    /// same order; see [`lanes`]).
+    #[inline]
+    pub fn step4(&self, x: &[F4; 13], u: &[F4; 4], wind_ned: &V3) -> [F4; 13] {
+        let dt = self.dt;
+        let stage = |k: &[F4; 13], h: f64| -> [F4; 13] { std::array::from_fn(|i| x[i] + k[i] * h) };
+        let k1 = self.derivatives4(x, u, wind_ned);
+        let k2 = self.derivatives4(&stage(&k1, 0.5 * dt), u, wind_ned);
+        let k3 = self.derivatives4(&stage(&k2, 0.5 * dt), u, wind_ned);
+        let k4 = self.derivatives4(&stage(&k3, dt), u, wind_ned);
+        let mut next: [F4; 13] =
+            std::array::from_fn(|i| x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (dt / 6.0));
+        // `normalize_quat`, lane by lane.
+        use state::{E0, E1, E2, E3};
+        let n =
+            (next[E0] * next[E0] + next[E1] * next[E1] + next[E2] * next[E2] + next[E3] * next[E3])
+                .sqrt();
+        for e in &mut next[E0..=E3] {
+            let q = *e / n;
+            for l in 0..LANES {
+                if n.0[l] > 0.0 {
+                    e.0[l] = q.0[l];
+                }
+            }
+        }
+        next
+    }
+}
+
 /// Refuse a non-finite wind vector.
 pub fn check_wind(wind_ned: &Vector3<f64>) -> Result<()> {
     for (name, v) in ["wind_n", "wind_e", "wind_d"].iter().zip(wind_ned.iter()) {
@@ -234,5 +332,100 @@ pub fn normalize_quat(x: &mut State) {
         for i in state::E0..=state::E3 {
             x[i] /= n;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Propulsion;
+
+    /// Lanes of [`Dynamics::step4`] against [`Dynamics::step`] bit for bit, over states
+    /// that reach every branch: deep stall and reversed flow (the blend's fallback at
+    /// M = 150), near-zero airspeed (alpha, beta forced to 0; sin/cos fallback),
+    /// hovering in a matching wind, both propulsion models.
+    #[test]
+    fn step4_lanes_are_bit_identical_to_step() {
+        let mut s: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut rnd = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut simple = AircraftParams::aerosonde();
+        simple.propulsion = Propulsion::Simple {
+            s_prop: 0.2027,
+            c_prop: 1.0,
+            k_motor: 80.0,
+            k_tp: 0.0,
+            k_omega: 0.0,
+        };
+        let mut steep = AircraftParams::aerosonde();
+        steep.stall.m = 150.0;
+        let (mut slow, mut stalled) = (0, 0);
+        for params in [AircraftParams::aerosonde(), simple, steep] {
+            let d = Dynamics::new(params, 0.01).unwrap();
+            let t = crate::trim(&d, 25.0, 0.0, f64::INFINITY).unwrap();
+            for case in 0..400 {
+                let mut xs = [t.state; LANES];
+                let mut us = [t.inputs; LANES];
+                let mut ws = [Vector3::zeros(); LANES];
+                for l in 0..LANES {
+                    let x = &mut xs[l];
+                    let scale = match case % 4 {
+                        0 => 1.0,  // near trim
+                        1 => 80.0, // anything, incl. stall and reversed flow
+                        _ => 0.0,
+                    };
+                    for v in x.iter_mut().take(6).skip(3) {
+                        *v += scale * rnd();
+                    }
+                    for i in state::E0..=state::E3 {
+                        x[i] += 0.5 * rnd();
+                    }
+                    for i in state::P..=state::R {
+                        x[i] += 2.0 * rnd();
+                    }
+                    normalize_quat(x);
+                    us[l].delta_e += 0.3 * rnd();
+                    us[l].delta_a += 0.3 * rnd();
+                    us[l].delta_r += 0.3 * rnd();
+                    us[l].delta_t = 0.5 + rnd();
+                    if case % 4 == 2 {
+                        // the air moves with the aircraft: va ~ 0 (below VA_MIN for some)
+                        let r = state::rotation_body_to_ned(x);
+                        let v = r * Vector3::new(x[state::U], x[state::V], x[state::W]);
+                        ws[l] = v + Vector3::new(1e-7, -1e-7, 0.0) * (l as f64 - 1.0);
+                    } else if case % 4 == 3 {
+                        ws[l] = Vector3::new(5.0 * rnd(), 5.0 * rnd(), rnd());
+                    }
+                }
+                let lane = |f: &dyn Fn(usize) -> f64| F4(std::array::from_fn(f));
+                let x4: [F4; 13] = std::array::from_fn(|c| lane(&|l| xs[l][c]));
+                let u4: [F4; 4] = std::array::from_fn(|c| lane(&|l| us[l].to_array()[c]));
+                let w4: V3 = std::array::from_fn(|c| lane(&|l| ws[l][c]));
+                let got = d.step4(&x4, &u4, &w4);
+                for l in 0..LANES {
+                    let air = d.air_data(&xs[l], &ws[l]);
+                    slow += usize::from(air.va < aero::VA_MIN);
+                    stalled += usize::from(air.alpha.abs() > 2.0);
+                    let want = d.step(&xs[l], &us[l], &ws[l]);
+                    for c in 0..13 {
+                        assert_eq!(
+                            got[c].0[l].to_bits(),
+                            want[c].to_bits(),
+                            "case {case}, lane {l}, entry {c}: {} vs {}",
+                            got[c].0[l],
+                            want[c]
+                        );
+                    }
+                }
+            }
+        }
+        assert!(
+            slow > 100 && stalled > 50,
+            "branches reached: {slow} slow, {stalled} stalled"
+        );
     }
 }

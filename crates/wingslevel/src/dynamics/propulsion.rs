@@ -5,6 +5,7 @@
 //! `a Omega^2 + b Omega + c = 0` (aircraft.md), and `C_T(J)`, `C_Q(J)` with
 //! `J = 2 pi Va / (Omega D)` are multiplied out so that Omega -> 0 stays finite.
 
+use super::lanes::F4;
 use crate::params::Propulsion;
 use std::f64::consts::PI;
 
@@ -118,6 +119,49 @@ impl PropulsionModel {
                 let b = b1 * va + b0;
                 let c = c2 * va * va - cv * delta_t + c0;
                 let disc = (b * b - four_a * c).max(0.0);
+                let omega = (-b + disc.sqrt()) * inv_two_a;
+                let thrust = t2 * omega * omega + t1 * va * omega + t0 * va * va;
+                let torque = a * omega * omega + q1 * va * omega + q0 * va * va;
+                (thrust, torque)
+            }
+            PropCoeffs::Simple {
+                k,
+                k_motor,
+                k_tp,
+                k_omega,
+            } => {
+                let vm = k_motor * delta_t;
+                let w = k_omega * delta_t;
+                (k * (vm * vm - va * va), k_tp * w * w)
+            }
+        }
+    }
+}
+
+impl PropulsionModel {
+    /// [`PropulsionModel::thrust_torque`] for four aircraft in lock step, lane by lane
+    /// bit-identical to the scalar call.
+    #[inline(always)]
+    pub(crate) fn thrust_torque4(&self, va: F4, delta_t: F4) -> (F4, F4) {
+        match self.0 {
+            PropCoeffs::Motor {
+                a,
+                four_a,
+                inv_two_a,
+                b1,
+                b0,
+                c2,
+                cv,
+                c0,
+                t2,
+                t1,
+                t0,
+                q1,
+                q0,
+            } => {
+                let b = b1 * va + b0;
+                let c = c2 * va * va - cv * delta_t + c0;
+                let disc = (b * b - four_a * c).map(|d| d.max(0.0));
                 let omega = (-b + disc.sqrt()) * inv_two_a;
                 let thrust = t2 * omega * omega + t1 * va * omega + t0 * va * va;
                 let torque = a * omega * omega + q1 * va * omega + q0 * va * va;
