@@ -7,7 +7,6 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rayon::prelude::*;
 use wingslevel::autopilot::{AotcRudder, Autopilot, AutopilotConfig, Gains, SlewConfig};
 use wingslevel::design::{DesignSpec, LoopSpec};
 use wingslevel::guidance::plans::{self, Circle, Direction, FigureEight, Rectangle, WaypointMode};
@@ -655,9 +654,7 @@ pub fn run_batch<'py>(
         .collect::<Result<_, _>>()?;
     let mut sims: Vec<&mut Simulator> = guards.iter_mut().map(|g| &mut g.inner).collect();
     let results: Vec<wingslevel::Result<(History, RunEnd)>> = py.detach(|| {
-        sims.par_iter_mut()
-            .map(|s| s.run(duration, until_plan_end, record_every))
-            .collect()
+        wingslevel::sim::run_batch_refs(&mut sims, duration, until_plan_end, record_every)
     });
     results
         .into_iter()

@@ -1,12 +1,13 @@
 //! The closed-loop simulator: path manager -> path follower -> (slew) -> autopilot ->
 //! wind -> RK4 -> errors, all in Rust, with time histories recorded as columns.
 
-use crate::autopilot::{Autopilot, Measured};
+use crate::autopilot::{ApOutput, Autopilot, Measured};
+use crate::dynamics::lanes::{F4, LANES, V3};
 use crate::dynamics::{AirData, Dynamics};
 use crate::error::{Error, Result};
 use crate::guidance::line::LineFrame;
 use crate::guidance::orbit::orbit_course_command_d;
-use crate::guidance::{Follower, Path, PathManager, SegmentKind};
+use crate::guidance::{Follower, Path, PathCommand, PathManager, SegmentKind};
 use crate::state::{self, Inputs, State};
 use crate::trim::trim;
 use crate::wind::WindModel;
@@ -249,6 +250,21 @@ fn same_bits(a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
         .all(|(p, q)| p.to_bits() == q.to_bits())
 }
 
+/// What a closed-loop step has worked out before its dynamics step
+/// ([`Simulator::begin_step`]): the rest is [`Simulator::end_step`].
+#[derive(Debug, Clone, Copy)]
+struct Begun {
+    cmd: PathCommand,
+    /// Rotation body to NED of the state at the step's start.
+    r_bi: Matrix3<f64>,
+    /// Wind held over the step, NED.
+    wind: Vector3<f64>,
+    /// Air data of the state at the step's start in `wind`.
+    air: AirData,
+    out: ApOutput,
+    inputs: Inputs,
+}
+
 impl Simulator {
     /// A simulator starting on the plan's first segment at trim (straight and level at the
     /// plan's airspeed, heading along the path).
@@ -336,6 +352,18 @@ impl Simulator {
         &mut self,
         override_inputs: Option<&dyn Fn(&Inputs) -> Inputs>,
     ) -> Result<StepRecord> {
+        let b = self.begin_step(override_inputs);
+        // `b.air` is exactly what the first RK4 stage would form (same state, rotation,
+        // wind).
+        let next = self
+            .dynamics
+            .step_from(&self.x, &b.r_bi, &b.air, &b.inputs, &b.wind);
+        self.end_step(&b, next)
+    }
+
+    /// The part of a step before the dynamics: guidance, wind, autopilot.
+    #[inline]
+    fn begin_step(&mut self, override_inputs: Option<&dyn Fn(&Inputs) -> Inputs>) -> Begun {
         let dt = self.dynamics.dt();
         let pos = Vector3::new(self.x[state::PN], self.x[state::PE], self.x[state::PD]);
         let cmd = self.manager.update(&pos);
@@ -387,11 +415,28 @@ impl Simulator {
             Some(f) => f(&out.inputs),
             None => out.inputs,
         };
-        // `air` is exactly what the first RK4 stage would form (same state, rotation, wind).
-        let next = self
-            .dynamics
-            .step_from(&self.x, &r_bi, &air, &inputs, &wind);
-        self.t += dt;
+        Begun {
+            cmd,
+            r_bi,
+            wind,
+            air,
+            out,
+            inputs,
+        }
+    }
+
+    /// The part of a step after the dynamics (`next`, the state at its end): errors,
+    /// record, what the next step reuses.
+    #[inline]
+    fn end_step(&mut self, b: &Begun, next: State) -> Result<StepRecord> {
+        let Begun {
+            cmd,
+            wind,
+            out,
+            inputs,
+            ..
+        } = *b;
+        self.t += self.dynamics.dt();
         if !next.iter().all(|v| v.is_finite()) {
             self.cache = None;
             self.guide = GuideCache::default();
@@ -475,58 +520,213 @@ impl Simulator {
         stop_at_plan_end: bool,
         record_every: usize,
     ) -> Result<(History, RunEnd)> {
+        let mut r = RunLoop::new(self, duration, stop_at_plan_end, record_every)?;
+        while !r.done() {
+            let rec = self.step();
+            if r.after(self, rec)? {
+                break;
+            }
+        }
+        Ok(r.finish())
+    }
+}
+
+/// The bookkeeping of [`Simulator::run`] (steps left, recording, plan end, envelope),
+/// shared with the lock-step runs of [`run_batch`] so both follow the same rules.
+struct RunLoop {
+    n: usize,
+    k: usize,
+    record_every: usize,
+    stop_at_plan_end: bool,
+    h: History,
+    end: RunEnd,
+}
+
+impl RunLoop {
+    fn new(
+        sim: &Simulator,
+        duration: f64,
+        stop_at_plan_end: bool,
+        record_every: usize,
+    ) -> Result<Self> {
         if !(duration.is_finite() && duration > 0.0) {
             return Err(Error::argument("duration", duration, "a duration > 0 s"));
         }
         if record_every == 0 {
             return Err(Error::argument("record_every", 0, "an integer >= 1"));
         }
-        let dt = self.dynamics.dt();
-        let n = (duration / dt).round() as usize;
-        let mut h = History::with_capacity(n / record_every + 2);
-        let mut end = RunEnd::Duration;
-        for k in 0..n {
-            let rec = self.step()?;
-            if (k + 1) % record_every == 0 {
-                h.push(&rec);
+        let n = (duration / sim.dynamics.dt()).round() as usize;
+        Ok(RunLoop {
+            n,
+            k: 0,
+            record_every,
+            stop_at_plan_end,
+            h: History::with_capacity(n / record_every + 2),
+            end: RunEnd::Duration,
+        })
+    }
+
+    /// Whether every step has been made.
+    fn done(&self) -> bool {
+        self.k >= self.n
+    }
+
+    /// Account for the outcome of the next step of `sim`: `Ok(true)` if the run ends here
+    /// (plan finished), an error if the step failed or left the envelope.
+    fn after(&mut self, sim: &Simulator, rec: Result<StepRecord>) -> Result<bool> {
+        let rec = rec?;
+        self.k += 1;
+        let k = self.k;
+        if k % self.record_every == 0 {
+            self.h.push(&rec);
+        }
+        if self.stop_at_plan_end && sim.manager.finished() {
+            if k % self.record_every != 0 {
+                self.h.push(&rec);
             }
-            if stop_at_plan_end && self.manager.finished() {
-                if (k + 1) % record_every != 0 {
-                    h.push(&rec);
-                }
-                end = RunEnd::PlanFinished;
-                break;
-            }
-            let alt = -self.x[state::PD];
-            if alt < -1000.0 || rec.va > 200.0 {
-                return Err(Error::Diverged {
-                    time_s: self.t,
-                    reason: format!(
-                        "left the envelope (altitude {alt:.0} m, airspeed {:.0} m/s)",
-                        rec.va
-                    ),
-                });
+            self.end = RunEnd::PlanFinished;
+            return Ok(true);
+        }
+        let alt = -sim.x[state::PD];
+        if alt < -1000.0 || rec.va > 200.0 {
+            return Err(Error::Diverged {
+                time_s: sim.t,
+                reason: format!(
+                    "left the envelope (altitude {alt:.0} m, airspeed {:.0} m/s)",
+                    rec.va
+                ),
+            });
+        }
+        Ok(false)
+    }
+
+    fn finish(self) -> (History, RunEnd) {
+        (self.h, self.end)
+    }
+}
+
+/// [`Simulator::run`] of up to [`LANES`] simulators in lock step: their dynamics steps are
+/// made together by [`Dynamics::step4`] when they fly the same aircraft with the same
+/// step (else one by one). Each result is bit-identical to that simulator's own `run`.
+fn run_group(
+    sims: &mut [&mut Simulator],
+    duration: f64,
+    stop_at_plan_end: bool,
+    record_every: usize,
+) -> Vec<Result<(History, RunEnd)>> {
+    let d0 = &sims[0].dynamics;
+    let same = sims
+        .iter()
+        .all(|s| s.dynamics.dt() == d0.dt() && s.dynamics.params() == d0.params());
+    if sims.len() < 2 || sims.len() > LANES || !same {
+        return sims
+            .iter_mut()
+            .map(|s| s.run(duration, stop_at_plan_end, record_every))
+            .collect();
+    }
+    let m = sims.len();
+    let mut out: Vec<Option<Result<(History, RunEnd)>>> = (0..m).map(|_| None).collect();
+    let mut runs: Vec<Option<RunLoop>> = Vec::with_capacity(m);
+    for (i, s) in sims.iter().enumerate() {
+        match RunLoop::new(s, duration, stop_at_plan_end, record_every) {
+            Ok(r) => runs.push(Some(r)),
+            Err(e) => {
+                out[i] = Some(Err(e));
+                runs.push(None);
             }
         }
-        Ok((h, end))
     }
+    let mut begun: Vec<Begun> = Vec::with_capacity(LANES);
+    let mut next = [State::zeros(); LANES];
+    loop {
+        for (r, o) in runs.iter_mut().zip(out.iter_mut()) {
+            if r.as_ref().is_some_and(RunLoop::done) {
+                *o = r.take().map(|r| Ok(r.finish()));
+            }
+        }
+        let mut act = [0usize; LANES];
+        let mut na = 0;
+        for (i, r) in runs.iter().enumerate() {
+            if r.is_some() {
+                act[na] = i;
+                na += 1;
+            }
+        }
+        if na == 0 {
+            break;
+        }
+        begun.clear();
+        begun.extend(act[..na].iter().map(|&i| sims[i].begin_step(None)));
+        if na == 1 {
+            let (s, b) = (&sims[act[0]], &begun[0]);
+            next[0] = s
+                .dynamics
+                .step_from(&s.x, &b.r_bi, &b.air, &b.inputs, &b.wind);
+        } else {
+            // Lanes beyond the active ones repeat the first (their results are dropped).
+            let lane = |l: usize| if l < na { l } else { 0 };
+            let x: [F4; 13] =
+                std::array::from_fn(|c| F4(std::array::from_fn(|l| sims[act[lane(l)]].x[c])));
+            let u: [F4; 4] = std::array::from_fn(|c| {
+                F4(std::array::from_fn(|l| begun[lane(l)].inputs.to_array()[c]))
+            });
+            let w: V3 =
+                std::array::from_fn(|c| F4(std::array::from_fn(|l| begun[lane(l)].wind[c])));
+            let x4 = sims[act[0]].dynamics.step4(&x, &u, &w);
+            for (l, nl) in next.iter_mut().enumerate().take(na) {
+                *nl = State::from_fn(|c, _| x4[c].0[l]);
+            }
+        }
+        for (j, &i) in act[..na].iter().enumerate() {
+            let rec = sims[i].end_step(&begun[j], next[j]);
+            let r = runs[i].as_mut().expect("active run");
+            match r.after(sims[i], rec) {
+                Ok(false) => {}
+                Ok(true) => out[i] = runs[i].take().map(|r| Ok(r.finish())),
+                Err(e) => {
+                    out[i] = Some(Err(e));
+                    runs[i] = None;
+                }
+            }
+        }
+    }
+    out.into_iter()
+        .map(|o| o.expect("every run ends"))
+        .collect()
 }
 
 /// Run every simulator in `sims` with [`Simulator::run`]`(duration, stop_at_plan_end,
 /// record_every)` in parallel on the current rayon pool (use `pool.install` to choose one).
 ///
-/// Each simulator is advanced independently from its own state (no shared mutable data,
-/// no reductions across runs), so result `i` is bit-identical to calling `sims[i].run(..)`
-/// alone, whatever the number of threads. Results keep the order of `sims`.
+/// Simulators are taken in groups of [`LANES`] flown in lock step: their guidance,
+/// autopilots and winds are worked out one by one, and the dynamics steps of those flying
+/// the same aircraft with the same step are made together ([`Dynamics::step4`], whose
+/// lanes are bit-identical to [`Dynamics::step`]). No data are shared across simulators
+/// and there are no reductions, so result `i` is bit-identical to calling
+/// `sims[i].run(..)` alone, whatever the number of threads. Results keep the order of
+/// `sims`.
 pub fn run_batch(
     sims: &mut [Simulator],
     duration: f64,
     stop_at_plan_end: bool,
     record_every: usize,
 ) -> Vec<Result<(History, RunEnd)>> {
-    sims.par_iter_mut()
-        .map(|s| s.run(duration, stop_at_plan_end, record_every))
-        .collect()
+    let mut refs: Vec<&mut Simulator> = sims.iter_mut().collect();
+    run_batch_refs(&mut refs, duration, stop_at_plan_end, record_every)
+}
+
+/// [`run_batch`] over simulators held by reference (as the Python binding has them).
+pub fn run_batch_refs(
+    sims: &mut [&mut Simulator],
+    duration: f64,
+    stop_at_plan_end: bool,
+    record_every: usize,
+) -> Vec<Result<(History, RunEnd)>> {
+    let groups: Vec<Vec<Result<(History, RunEnd)>>> = sims
+        .par_chunks_mut(LANES)
+        .map(|g| run_group(g, duration, stop_at_plan_end, record_every))
+        .collect();
+    groups.into_iter().flatten().collect()
 }
 
 /// Trimmed straight-and-level state at the plan start, heading along the first segment.
@@ -543,4 +743,111 @@ pub fn start_state(dynamics: &Dynamics, manager: &PathManager) -> Result<State> 
         start.course,
         Vector3::zeros(),
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::autopilot::AutopilotConfig;
+    use crate::design::DesignSpec;
+    use crate::guidance::plans::{Circle, Direction};
+    use crate::params::AircraftParams;
+    use crate::wind::GustIntensity;
+    use nalgebra::Vector2;
+
+    fn sim(dt: f64, turns: f64, gusts: bool, seed: u64) -> Simulator {
+        let d = Dynamics::new(AircraftParams::aerosonde(), dt).unwrap();
+        let ap =
+            Autopilot::design(&d, 25.0, &DesignSpec::default(), AutopilotConfig::ratc()).unwrap();
+        let plan = Circle {
+            center: Vector2::new(0.0, 0.0),
+            radius_m: 200.0,
+            direction: Direction::Clockwise,
+            turns: Some(turns),
+            altitude_m: 150.0,
+            airspeed_mps: 25.0,
+        }
+        .plan()
+        .unwrap();
+        let wind = if gusts {
+            WindModel::from_table(
+                Vector3::new(0.0, 3.0, 0.0),
+                GustIntensity::Light,
+                150.0,
+                seed,
+            )
+            .unwrap()
+        } else {
+            WindModel::calm()
+        };
+        let m = PathManager::new(&plan).unwrap();
+        Simulator::new(d, ap, m, Follower::default(), wind, seed).unwrap()
+    }
+
+    fn bits(h: &History) -> Vec<u64> {
+        [
+            &h.t,
+            &h.state,
+            &h.inputs,
+            &h.euler,
+            &h.va,
+            &h.alpha,
+            &h.beta,
+            &h.chi,
+            &h.commands,
+            &h.lateral_error,
+            &h.wind_ned,
+        ]
+        .iter()
+        .flat_map(|c| c.iter().map(|v| v.to_bits()))
+        .chain(h.segment.iter().map(|&s| u64::from(s)))
+        .chain(h.kind.iter().map(|&k| u64::from(k)))
+        .collect()
+    }
+
+    /// Lock-step groups with plans ending at different steps (lanes leaving the group one
+    /// by one), a group broken up by a simulator with another step, a ragged last group and
+    /// an argument error: every result bit-identical to the simulator's own run, on 1 and
+    /// 2 threads.
+    #[test]
+    fn lock_step_batches_are_bit_identical_to_single_runs() {
+        let make = || -> Vec<Simulator> {
+            let mut v: Vec<Simulator> = (0..11)
+                .map(|i| sim(0.01, 0.05 + 0.04 * i as f64, i % 3 != 0, i as u64))
+                .collect();
+            v[5] = sim(0.02, 0.2, true, 5);
+            v
+        };
+        for (dur, stop, every) in [(20.0, true, 3), (2.0, false, 1), (-1.0, true, 1)] {
+            let single: Vec<_> = make()
+                .into_iter()
+                .map(|mut s| s.run(dur, stop, every))
+                .collect();
+            for threads in [1, 2] {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let mut sims = make();
+                let batch = pool.install(|| run_batch(&mut sims, dur, stop, every));
+                assert_eq!(batch.len(), single.len());
+                for (i, (b, s)) in batch.iter().zip(&single).enumerate() {
+                    match (b, s) {
+                        (Ok((hb, eb)), Ok((hs, es))) => {
+                            assert_eq!(eb, es, "run {i}");
+                            assert_eq!(bits(hb), bits(hs), "run {i}, {threads} thread(s)");
+                        }
+                        (Err(_), Err(_)) => assert!(dur < 0.0),
+                        _ => panic!("run {i}: batch and single runs disagree on failing"),
+                    }
+                }
+                if dur == 20.0 {
+                    let ends: Vec<_> = batch.iter().map(|r| r.as_ref().unwrap().1).collect();
+                    assert!(
+                        ends.contains(&RunEnd::PlanFinished) && ends.contains(&RunEnd::Duration)
+                    );
+                }
+            }
+        }
+    }
 }
