@@ -289,6 +289,12 @@ const INV: [f64; 64] = {
     t
 };
 
+/// Up to this `h` [`second_order_q`] sums [`SERIES_FIXED_TERMS`] terms without tests:
+/// `(2h)^n / n!` is then below 3e-21 at the last term.
+const SERIES_FIXED_H: f64 = 0.02;
+/// Terms of the fixed-length series.
+const SERIES_FIXED_TERMS: usize = 11;
+
 /// `2 int_0^h s^k e^{-2s} ds` for k = 0, 1, 2 (the discrete noise covariance entries of
 /// the second-order filter), accurate for every `h >= 0`.
 fn second_order_q(h: f64) -> [f64; 3] {
@@ -303,6 +309,19 @@ fn second_order_q(h: f64) -> [f64; 3] {
         let hk = [h, h * h, h * h * h];
         let mut q = [0.0; 3];
         let mut p = 2.0;
+        if h <= SERIES_FIXED_H {
+            // The usual case (Va dt / L <= 0.02): a fixed number of terms, no tests and no
+            // mispredicted loop exit. Terms past the adaptive stop are below 1e-18 of
+            // their sum (less than half an ulp) and leave it unchanged, so this gives
+            // the adaptive loop's bits (unit test).
+            for n in 0..SERIES_FIXED_TERMS {
+                for k in 0..3 {
+                    q[k] += p * hk[k] * INV[n + k + 1];
+                }
+                p *= -2.0 * h * INV[n + 1];
+            }
+            return q;
+        }
         for n in 0..60 {
             let mut done = true;
             for k in 0..3 {

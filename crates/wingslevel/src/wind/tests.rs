@@ -211,6 +211,39 @@ fn noise_covariance_series_matches_the_divided_form() {
     assert!(worst < 1e-15, "worst relative difference {worst:e}");
 }
 
+/// The fixed-length series used for small `h` gives exactly the bits of the adaptive one.
+#[test]
+fn fixed_length_series_has_the_adaptive_bits() {
+    let adaptive = |h: f64| {
+        let hk = [h, h * h, h * h * h];
+        let mut q = [0.0; 3];
+        let mut p = 2.0;
+        for n in 0..60 {
+            let mut done = true;
+            for k in 0..3 {
+                let term = p * hk[k] * INV[n + k + 1];
+                q[k] += term;
+                done &= term.abs() <= 1e-18 * q[k].abs();
+            }
+            if done {
+                break;
+            }
+            p *= -2.0 * h * INV[n + 1];
+        }
+        q
+    };
+    let n = 400_000;
+    for i in 0..=n {
+        // log-spaced 1e-12 .. SERIES_FIXED_H, plus the bound itself
+        let h = 1e-12 * (SERIES_FIXED_H / 1e-12).powf(i as f64 / n as f64);
+        let h = if i == n { SERIES_FIXED_H } else { h };
+        let (a, b) = (second_order_q(h), adaptive(h));
+        for k in 0..3 {
+            assert_eq!(a[k].to_bits(), b[k].to_bits(), "h = {h:e}, k = {k}");
+        }
+    }
+}
+
 /// `P = Phi P Phi^T + Q` with the continuous stationary covariance for every step: the
 /// discrete output variance is sigma^2 exactly, whatever `dt`.
 #[test]
