@@ -3,7 +3,7 @@
 
 use crate::autopilot::{ApOutput, Autopilot, Measured};
 use crate::dynamics::lanes::{F4, LANES, V3};
-use crate::dynamics::{AirData, Dynamics};
+use crate::dynamics::{Air4, AirData, Dynamics};
 use crate::error::{Error, Result};
 use crate::guidance::line::LineFrame;
 use crate::guidance::orbit::orbit_course_command_d;
@@ -672,7 +672,17 @@ fn run_group(
             });
             let w: V3 =
                 std::array::from_fn(|c| F4(std::array::from_fn(|l| begun[lane(l)].wind[c])));
-            let x4 = sims[act[0]].dynamics.step4(&x, &u, &w);
+            // The rotation and air data each step already formed (as `step_from` uses).
+            let lanes = |f: &dyn Fn(&Begun) -> f64| F4(std::array::from_fn(|l| f(&begun[lane(l)])));
+            let r: [[F4; 3]; 3] =
+                std::array::from_fn(|i| std::array::from_fn(|j| lanes(&|b| b.r_bi[(i, j)])));
+            let air = Air4 {
+                va: lanes(&|b| b.air.va),
+                alpha: lanes(&|b| b.air.alpha),
+                beta: lanes(&|b| b.air.beta),
+                v_air: std::array::from_fn(|c| lanes(&|b| b.air.v_air[c])),
+            };
+            let x4 = sims[act[0]].dynamics.step4_from(&x, &r, &air, &u, &w);
             for (l, nl) in next.iter_mut().enumerate().take(na) {
                 *nl = State::from_fn(|c, _| x4[c].0[l]);
             }

@@ -218,43 +218,20 @@ impl Dynamics {
     /// [`Dynamics::derivatives`] for four aircraft in lock step.
     #[inline(always)]
     fn derivatives4(&self, x: &[F4; 13], u: &[F4; 4], wind_ned: &V3) -> [F4; 13] {
-        use state::{E0, E1, E2, E3};
-        let (e0, e1, e2, e3) = (x[E0], x[E1], x[E2], x[E3]);
-        // `state::rotation_body_to_ned`, row-major.
-        let r = [
-            [
-                e1 * e1 + e0 * e0 - e2 * e2 - e3 * e3,
-                2.0 * (e1 * e2 - e3 * e0),
-                2.0 * (e1 * e3 + e2 * e0),
-            ],
-            [
-                2.0 * (e1 * e2 + e3 * e0),
-                e2 * e2 + e0 * e0 - e1 * e1 - e3 * e3,
-                2.0 * (e2 * e3 - e1 * e0),
-            ],
-            [
-                2.0 * (e1 * e3 - e2 * e0),
-                2.0 * (e2 * e3 + e1 * e0),
-                e3 * e3 + e0 * e0 - e1 * e1 - e2 * e2,
-            ],
-        ];
-        // `AirData::from_body_air_velocity(uvw - r^T wind)`.
-        let rtw = mat_t_vec(&r, wind_ned);
-        let v_air = [
-            x[state::U] - rtw[0],
-            x[state::V] - rtw[1],
-            x[state::W] - rtw[2],
-        ];
-        let va = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
-        let (mut alpha, mut beta) = (F4::splat(0.0), F4::splat(0.0));
-        for i in 0..LANES {
-            // As `AirData::from_body_air_velocity` (a NaN airspeed is not skipped).
-            if va.0[i] < aero::VA_MIN {
-                continue;
-            }
-            alpha.0[i] = v_air[2].0[i].atan2(v_air[0].0[i]);
-            beta.0[i] = (v_air[1].0[i] / va.0[i]).clamp(-1.0, 1.0).asin();
-        }
+        let r = rotation4(x);
+        let air = air4(x, &r, wind_ned);
+        self.derivatives4_ra(x, &r, &air, u)
+    }
+
+    /// [`Dynamics::derivatives4`] with the rotation (row-major) and air data formed.
+    #[inline(always)]
+    fn derivatives4_ra(&self, x: &[F4; 13], r: &[[F4; 3]; 3], air: &Air4, u: &[F4; 4]) -> [F4; 13] {
+        let Air4 {
+            va,
+            alpha,
+            beta,
+            v_air,
+        } = *air;
         let pqr = [x[state::P], x[state::Q], x[state::R]];
         let (fa, ma) = self.aero.forces_moments4(
             &self.params,
@@ -276,7 +253,7 @@ impl Dynamics {
             fa[2] + fg[2] + 0.0,
         ];
         let moment = [ma[0] + -torque, ma[1] + 0.0, ma[2] + 0.0];
-        self.body.derivatives4(x, &r, &force, &moment)
+        self.body.derivatives4(x, r, &force, &moment)
     }
 
     /// [`Dynamics::step`] for four aircraft in lock step: states as 13 lanes, inputs as
@@ -285,9 +262,25 @@ impl Dynamics {
     /// same order; see [`lanes`]).
     #[inline]
     pub fn step4(&self, x: &[F4; 13], u: &[F4; 4], wind_ned: &V3) -> [F4; 13] {
+        let r = rotation4(x);
+        let air = air4(x, &r, wind_ned);
+        self.step4_from(x, &r, &air, u, wind_ned)
+    }
+
+    /// [`Dynamics::step4`] with the rotation (row-major) and air data of `x` already formed
+    /// (as [`Dynamics::step_from`]): bit-identical given exactly those values.
+    #[inline]
+    pub(crate) fn step4_from(
+        &self,
+        x: &[F4; 13],
+        r: &[[F4; 3]; 3],
+        air: &Air4,
+        u: &[F4; 4],
+        wind_ned: &V3,
+    ) -> [F4; 13] {
         let dt = self.dt;
         let stage = |k: &[F4; 13], h: f64| -> [F4; 13] { std::array::from_fn(|i| x[i] + k[i] * h) };
-        let k1 = self.derivatives4(x, u, wind_ned);
+        let k1 = self.derivatives4_ra(x, r, air, u);
         let k2 = self.derivatives4(&stage(&k1, 0.5 * dt), u, wind_ned);
         let k3 = self.derivatives4(&stage(&k2, 0.5 * dt), u, wind_ned);
         let k4 = self.derivatives4(&stage(&k3, dt), u, wind_ned);
@@ -307,6 +300,68 @@ impl Dynamics {
             }
         }
         next
+    }
+}
+
+/// Air data of four aircraft ([`AirData`] lane by lane).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Air4 {
+    pub(crate) va: F4,
+    pub(crate) alpha: F4,
+    pub(crate) beta: F4,
+    pub(crate) v_air: V3,
+}
+
+/// [`state::rotation_body_to_ned`] of four states, row-major.
+#[inline(always)]
+pub(crate) fn rotation4(x: &[F4; 13]) -> [[F4; 3]; 3] {
+    use state::{E0, E1, E2, E3};
+    let (e0, e1, e2, e3) = (x[E0], x[E1], x[E2], x[E3]);
+    // `state::rotation_body_to_ned`, row-major.
+    [
+        [
+            e1 * e1 + e0 * e0 - e2 * e2 - e3 * e3,
+            2.0 * (e1 * e2 - e3 * e0),
+            2.0 * (e1 * e3 + e2 * e0),
+        ],
+        [
+            2.0 * (e1 * e2 + e3 * e0),
+            e2 * e2 + e0 * e0 - e1 * e1 - e3 * e3,
+            2.0 * (e2 * e3 - e1 * e0),
+        ],
+        [
+            2.0 * (e1 * e3 - e2 * e0),
+            2.0 * (e2 * e3 + e1 * e0),
+            e3 * e3 + e0 * e0 - e1 * e1 - e2 * e2,
+        ],
+    ]
+}
+
+/// [`Dynamics::air_data`] of four states (rotation `r` row-major), lane by lane.
+#[inline(always)]
+pub(crate) fn air4(x: &[F4; 13], r: &[[F4; 3]; 3], wind_ned: &V3) -> Air4 {
+    // `AirData::from_body_air_velocity(uvw - r^T wind)`.
+    let rtw = mat_t_vec(r, wind_ned);
+    let v_air = [
+        x[state::U] - rtw[0],
+        x[state::V] - rtw[1],
+        x[state::W] - rtw[2],
+    ];
+    let va = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
+    let (mut alpha, mut beta) = (F4::splat(0.0), F4::splat(0.0));
+    for i in 0..LANES {
+        // As `AirData::from_body_air_velocity` (a NaN airspeed is not skipped).
+        if va.0[i] < aero::VA_MIN {
+            continue;
+        }
+        alpha.0[i] = v_air[2].0[i].atan2(v_air[0].0[i]);
+        beta.0[i] = (v_air[1].0[i] / va.0[i]).clamp(-1.0, 1.0).asin();
+    }
+    Air4 {
+        va,
+        alpha,
+        beta,
+        v_air,
     }
 }
 
