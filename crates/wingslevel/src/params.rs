@@ -475,6 +475,17 @@ impl AircraftParams {
                 format!("must be in (0, pi/2), got {}", self.stall.alpha0),
             ));
         }
+        // sigma(alpha) evaluates exp(M (|alpha| + alpha0)) for |alpha| <= pi: keep it finite.
+        let stall_arg = self.stall.m * (std::f64::consts::PI + self.stall.alpha0);
+        if stall_arg > 700.0 {
+            return Err(Error::parameter(
+                "stall.m",
+                format!(
+                    "stall.m * (pi + stall.alpha0) must be at most 700 (the blend's exponential \
+                     overflows beyond), got {stall_arg}"
+                ),
+            ));
+        }
         if self.drag.c_d_p < 0.0 {
             return Err(Error::parameter(
                 "drag.c_d_p",
@@ -582,6 +593,18 @@ mod tests {
     fn edit(f: impl Fn(&str) -> String) -> Result<AircraftParams> {
         let text = AircraftParams::aerosonde().to_toml().unwrap();
         AircraftParams::from_toml(&f(&text))
+    }
+
+    #[test]
+    fn stall_steepness_that_overflows_the_blend_is_refused() {
+        let mut p = AircraftParams::aerosonde();
+        p.stall.m = 250.0; // 250 (pi + 0.47) = 903 > 700
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains("stall.m") && e.contains("700"), "{e}");
+        p.stall.m = 150.0; // 541: finite everywhere
+        p.validate().unwrap();
+        let sigma = crate::dynamics::aero::stall_sigma(&p, std::f64::consts::PI);
+        assert!(sigma.is_finite() && (sigma - 1.0).abs() < 1e-12, "{sigma}");
     }
 
     #[test]
