@@ -394,12 +394,28 @@ pub fn autopilot_spec(
     }
     // Explicit gains: every loop the user leaves out is zero.
     let gains = gains.map(|d| gains_from_dict(&d)).transpose()?;
-    let default_name = if kappa == 0.0 {
+    let base = if kappa == 0.0 {
         "AOTC".to_string()
     } else if kappa == 1.0 {
         "RATC".to_string()
     } else {
         format!("blended(kappa={kappa})")
+    };
+    // Options beyond the paper are named, so flights with and without them are told apart
+    // in tables and plot legends.
+    let options: Vec<&str> = [
+        (cfg.slew.is_some(), "slewing"),
+        (cfg.course_compensation, "course compensation"),
+        (cfg.moment_compensation, "moment compensation"),
+    ]
+    .iter()
+    .filter(|(on, _)| *on)
+    .map(|(_, label)| *label)
+    .collect();
+    let default_name = if options.is_empty() {
+        base
+    } else {
+        format!("{base} ({})", options.join(", "))
     };
     Ok(PyAutopilotSpec {
         cfg,

@@ -182,3 +182,11 @@ def test_moment_compensation_saturates_the_weak_sideforce_rudder() -> None:
     assert sat[1] > 0.25 > sat[0], sat
     lat = [float(np.std(r.lateral_error)) for r in (plain, comp)]
     assert lat[1] > 2.0 * lat[0], lat
+
+
+def test_default_names_state_the_options() -> None:
+    assert wl.autopilots.ratc().name == "RATC"
+    assert wl.autopilots.aotc().name == "AOTC"
+    spec = wl.autopilots.ratc(moment_compensation=True, slew_rate_deg_s=20.0)
+    assert spec.name == "RATC (slewing, moment compensation)"
+    assert wl.autopilots.ratc(course_compensation=True, name="mine").name == "mine"
