@@ -6,6 +6,10 @@
 //! call, one sample recorded. Prints medians of 11.
 //!
 //! `cargo run --release -p wingslevel --example closed_loop_batch [N]`
+//!
+//! `closed_loop_batch N profile K` instead makes K calls of `run_batch` alone on one
+//! thread (for callgrind: instructions per aircraft-step are the difference of two K
+//! over the difference of their N * 100 * K).
 
 use nalgebra::{Vector2, Vector3};
 use rayon::prelude::*;
@@ -65,6 +69,24 @@ fn main() {
         .nth(1)
         .map(|a| a.parse().unwrap())
         .unwrap_or(1024);
+    if std::env::args().nth(2).as_deref() == Some("profile") {
+        let k: usize = std::env::args()
+            .nth(3)
+            .map(|a| a.parse().unwrap())
+            .unwrap_or(1);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let mut a = fleet(n);
+        pool.install(|| {
+            for _ in 0..k {
+                let r = run_batch(&mut a, 1.0, false, 100);
+                assert!(r.iter().all(Result::is_ok));
+            }
+        });
+        return;
+    }
     for threads in [1usize, 2] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
