@@ -2,8 +2,8 @@
 //! wind -> RK4 -> errors, all in Rust, with time histories recorded as columns.
 
 use crate::autopilot::{ApOutput, Autopilot, Measured};
-use crate::dynamics::lanes::{F4, LANES, V3};
-use crate::dynamics::{Air4, AirData, Dynamics};
+use crate::dynamics::lanes::{F4, LANES, V3, mat_vec};
+use crate::dynamics::{Air4, AirData, Dynamics, air4, rotation4};
 use crate::error::{Error, Result};
 use crate::guidance::line::LineFrame;
 use crate::guidance::orbit::orbit_course_command_d;
@@ -236,6 +236,71 @@ impl Kinematics {
     }
 }
 
+/// [`Kinematics`] of four states (rotation `r` row-major, as [`rotation4`]), lane by lane:
+/// every lane performs exactly the operations of [`Kinematics::of`] in the same order, libm
+/// calls one per lane.
+#[inline(always)]
+fn kinematics4(x: &[F4; 13], r: &[[F4; 3]; 3]) -> [Kinematics; LANES] {
+    use state::{E0, E1, E2, E3};
+    // `state::euler_from_quat`.
+    let n = (x[E0] * x[E0] + x[E1] * x[E1] + x[E2] * x[E2] + x[E3] * x[E3]).sqrt();
+    let (e0, e1, e2, e3) = (x[E0] / n, x[E1] / n, x[E2] / n, x[E3] / n);
+    let phi_y = 2.0 * (e0 * e1 + e2 * e3);
+    let phi_x = e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2;
+    let sin_theta = 2.0 * (e0 * e2 - e1 * e3);
+    let psi_y = 2.0 * (e0 * e3 + e1 * e2);
+    let psi_x = e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3;
+    // `r_bi * uvw`, course and ground speed.
+    let v = mat_vec(r, &[x[state::U], x[state::V], x[state::W]]);
+    let vg = (v[0] * v[0] + v[1] * v[1]).sqrt();
+    std::array::from_fn(|l| Kinematics {
+        phi: phi_y.0[l].atan2(phi_x.0[l]),
+        theta: sin_theta.0[l].clamp(-1.0, 1.0).asin(),
+        psi: psi_y.0[l].atan2(psi_x.0[l]),
+        chi: v[1].0[l].atan2(v[0].0[l]),
+        vg: vg.0[l],
+    })
+}
+
+/// What [`Simulator::end_step`] forms for the state at the step's end: its rotation body
+/// to NED, kinematics and air data in the step's wind.
+#[derive(Debug, Clone, Copy)]
+struct Ends {
+    r_bi: Matrix3<f64>,
+    kin: Kinematics,
+    air: AirData,
+}
+
+impl Ends {
+    /// As [`Simulator::end_step`] forms them for the state `x` in `wind`.
+    #[inline]
+    fn of(x: &State, wind: &Vector3<f64>) -> Self {
+        let r_bi = state::rotation_body_to_ned(x);
+        let air = air_data_r(x, &r_bi, wind);
+        let kin = Kinematics::of(x, &r_bi);
+        Ends { r_bi, kin, air }
+    }
+
+    /// [`Ends::of`] for four states (lanes of `x`) in four winds (lanes of `wind`), lane
+    /// by lane: every lane is bit-identical to [`Ends::of`] of that lane alone.
+    #[inline]
+    fn of4(x: &[F4; 13], wind: &V3) -> [Self; LANES] {
+        let r = rotation4(x);
+        let air = air4(x, &r, wind);
+        let kin = kinematics4(x, &r);
+        std::array::from_fn(|l| Ends {
+            r_bi: Matrix3::from_fn(|i, j| r[i][j].0[l]),
+            kin: kin[l],
+            air: AirData {
+                va: air.va.0[l],
+                alpha: air.alpha.0[l],
+                beta: air.beta.0[l],
+                v_air: Vector3::new(air.v_air[0].0[l], air.v_air[1].0[l], air.v_air[2].0[l]),
+            },
+        })
+    }
+}
+
 /// [`Dynamics::air_data`] with the rotation body to NED of `x` already formed.
 #[inline]
 fn air_data_r(x: &State, r_bi: &Matrix3<f64>, wind_ned: &Vector3<f64>) -> AirData {
@@ -429,6 +494,18 @@ impl Simulator {
     /// record, what the next step reuses.
     #[inline]
     fn end_step(&mut self, b: &Begun, next: State) -> Result<StepRecord> {
+        self.end_step_with(b, next, |x| Ends::of(x, &b.wind))
+    }
+
+    /// [`Simulator::end_step`] with what it forms for the new state given by `ends`
+    /// (called with it once the state is known to be finite).
+    #[inline]
+    fn end_step_with(
+        &mut self,
+        b: &Begun,
+        next: State,
+        ends: impl FnOnce(&State) -> Ends,
+    ) -> Result<StepRecord> {
         let Begun {
             cmd,
             wind,
@@ -446,9 +523,11 @@ impl Simulator {
             });
         }
         self.x = next;
-        let r1 = state::rotation_body_to_ned(&self.x);
-        let air1 = air_data_r(&self.x, &r1, &wind);
-        let kin1 = Kinematics::of(&self.x, &r1);
+        let Ends {
+            r_bi: r1,
+            kin: kin1,
+            air: air1,
+        } = ends(&self.x);
         self.cache = Some(Cache {
             r_bi: r1,
             kin: kin1,
@@ -657,6 +736,7 @@ fn run_group(
         }
         begun.clear();
         begun.extend(act[..na].iter().map(|&i| sims[i].begin_step(None)));
+        let mut ends: Option<[Ends; LANES]> = None;
         if na == 1 {
             let (s, b) = (&sims[act[0]], &begun[0]);
             next[0] = s
@@ -686,9 +766,14 @@ fn run_group(
             for (l, nl) in next.iter_mut().enumerate().take(na) {
                 *nl = State::from_fn(|c, _| x4[c].0[l]);
             }
+            // The end-of-step rotation, kinematics and air data, in lanes too.
+            ends = Some(Ends::of4(&x4, &w));
         }
         for (j, &i) in act[..na].iter().enumerate() {
-            let rec = sims[i].end_step(&begun[j], next[j]);
+            let rec = match &ends {
+                Some(e) => sims[i].end_step_with(&begun[j], next[j], |_| e[j]),
+                None => sims[i].end_step(&begun[j], next[j]),
+            };
             let r = runs[i].as_mut().expect("active run");
             match r.after(sims[i], rec) {
                 Ok(false) => {}
@@ -813,6 +898,88 @@ mod tests {
         .chain(h.segment.iter().map(|&s| u64::from(s)))
         .chain(h.kind.iter().map(|&k| u64::from(k)))
         .collect()
+    }
+
+    /// [`Ends::of4`] against [`Ends::of`] bit for bit: states near trim and anywhere
+    /// (incl. near-vertical attitudes, where the pitch clamp acts, and the air moving with
+    /// the aircraft, below `VA_MIN`), unnormalised quaternions, random winds.
+    #[test]
+    fn ends_in_lanes_are_bit_identical() {
+        let mut s: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut rnd = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let t = sim(0.01, 1.0, false, 0).x;
+        let (mut clamped, mut slow) = (0, 0);
+        for case in 0..2000 {
+            let mut xs = [t; LANES];
+            let mut ws = [Vector3::zeros(); LANES];
+            for l in 0..LANES {
+                let x = &mut xs[l];
+                for i in 0..6 {
+                    x[i] += 60.0 * rnd();
+                }
+                for i in state::E0..=state::E3 {
+                    x[i] += rnd();
+                }
+                if case % 5 == 0 {
+                    // pitch +-90 deg: 2 (e0 e2 - e1 e3) at or beyond +-1 by round-off
+                    let a = std::f64::consts::FRAC_1_SQRT_2 * (1.0 + 1e-16 * rnd());
+                    x[state::E0] = a;
+                    x[state::E1] = 0.0;
+                    x[state::E2] = if l % 2 == 0 { a } else { -a };
+                    x[state::E3] = 0.0;
+                } else if case % 5 != 1 {
+                    crate::dynamics::normalize_quat(x);
+                }
+                ws[l] = Vector3::new(10.0 * rnd(), 10.0 * rnd(), 2.0 * rnd());
+                if case % 7 == 3 {
+                    let r = state::rotation_body_to_ned(x);
+                    ws[l] = r * Vector3::new(x[state::U], x[state::V], x[state::W])
+                        + Vector3::new(1e-7, 0.0, 0.0) * rnd();
+                }
+            }
+            let x4: [F4; 13] = std::array::from_fn(|c| F4(std::array::from_fn(|l| xs[l][c])));
+            let w4: V3 = std::array::from_fn(|c| F4(std::array::from_fn(|l| ws[l][c])));
+            let got = Ends::of4(&x4, &w4);
+            for l in 0..LANES {
+                let want = Ends::of(&xs[l], &ws[l]);
+                let g = &got[l];
+                let a = [
+                    g.kin.phi,
+                    g.kin.theta,
+                    g.kin.psi,
+                    g.kin.chi,
+                    g.kin.vg,
+                    g.air.va,
+                    g.air.alpha,
+                    g.air.beta,
+                ];
+                let b = [
+                    want.kin.phi,
+                    want.kin.theta,
+                    want.kin.psi,
+                    want.kin.chi,
+                    want.kin.vg,
+                    want.air.va,
+                    want.air.alpha,
+                    want.air.beta,
+                ];
+                let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&a), bits(&b), "case {case}, lane {l}");
+                assert_eq!(bits(g.r_bi.as_slice()), bits(want.r_bi.as_slice()));
+                assert_eq!(
+                    bits(g.air.v_air.as_slice()),
+                    bits(want.air.v_air.as_slice())
+                );
+                clamped += usize::from(want.kin.theta.abs() == std::f64::consts::FRAC_PI_2);
+                slow += usize::from(want.air.va < crate::dynamics::aero::VA_MIN);
+            }
+        }
+        assert!(clamped > 50 && slow > 50, "{clamped} clamped, {slow} slow");
     }
 
     /// Lock-step groups with plans ending at different steps (lanes leaving the group one
