@@ -37,6 +37,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(closedloop::plan_dubins, m)?)?;
     m.add_function(wrap_pyfunction!(closedloop::autopilot_spec, m)?)?;
     m.add_function(wrap_pyfunction!(closedloop::run_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(closedloop::run_batch_stacked, m)?)?;
     m.add_class::<envs::PySurveyEnv>()?;
     m.add_class::<envs::PySurveyEnvBatch>()?;
     Ok(())

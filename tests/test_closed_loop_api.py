@@ -3,6 +3,8 @@ layout, determinism and bad input."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -57,6 +59,44 @@ def test_batch_equals_single_runs(aerosonde: wl.Aircraft) -> None:
         ).run(60.0)
         np.testing.assert_array_equal(single.state, b.state)
     assert not np.array_equal(batch[0].state, batch[1].state)
+
+
+@pytest.mark.parametrize(
+    ("duration", "until_plan_end", "every"),
+    [(3600.0, True, 25), (2.0, False, 1), (0.05, False, 10)],
+)
+def test_batch_results_equal_single_runs_field_by_field(
+    aerosonde: wl.Aircraft, duration: float, until_plan_end: bool, every: int
+) -> None:
+    """Short histories come stacked from Rust and are cut per flight: plans ending at
+    different times (ragged), equal lengths, and no samples at all; every field of every
+    result as a single run gives it."""
+
+    def make() -> list[wl.Simulator]:
+        return [
+            wl.Simulator(
+                aerosonde,
+                wl.autopilots.ratc(),
+                wl.plans.circle(turns=turns),
+                wl.Wind(WIND, "light", seed=i) if i % 2 else None,
+            )
+            for i, turns in enumerate((0.05, 0.15, 0.1, 0.2, 0.05))
+        ]
+
+    batch = wl.run_batch(make(), duration, until_plan_end, every)
+    singles = [s.run(duration, until_plan_end, every) for s in make()]
+    assert len(batch) == len(singles)
+    lengths = {len(b.t) for b in batch}
+    assert (len(lengths) > 1) == until_plan_end
+    for b, s in zip(batch, singles, strict=True):
+        for f in dataclasses.fields(wl.FlightResult):
+            got, want = getattr(b, f.name), getattr(s, f.name)
+            if isinstance(want, np.ndarray):
+                assert got.dtype == want.dtype and got.shape == want.shape, f.name
+                np.testing.assert_array_equal(got, want, err_msg=f.name)
+            else:
+                assert got == want, f.name
+    assert wl.run_batch([], duration, until_plan_end, every) == []
 
 
 def test_user_gains_are_accepted(aerosonde: wl.Aircraft) -> None:

@@ -27,6 +27,7 @@ __all__ = [
     "ratc_gains",
     "roll_gains",
     "run_batch",
+    "run_batch_stacked",
     "synthesize",
     "trim",
 ]
@@ -296,6 +297,9 @@ class Simulator:
 def run_batch(
     simulators: list[Simulator], duration: float, until_plan_end: bool = True, record_every: int = 1
 ) -> list[dict[str, Any]]: ...
+def run_batch_stacked(
+    simulators: list[Simulator], duration: float, until_plan_end: bool = True, record_every: int = 1
+) -> dict[str, Any] | list[dict[str, Any]]: ...
 def synthesize(
     aircraft: Aircraft, va: float = 25.0, autopilot: AutopilotSpec | None = None
 ) -> dict[str, Any]: ...

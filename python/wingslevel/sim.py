@@ -6,6 +6,7 @@ Rust; Python sets a run up and reads whole arrays back.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal
@@ -446,11 +447,55 @@ def run_batch(
         with tqdm(total=len(cores), desc="flights", unit="flight") as bar:
             for i in range(0, len(cores), chunk):
                 part = cores[i : i + chunk]
-                out.extend(_core.run_batch(part, duration, until_plan_end, record_every))
+                out.extend(
+                    _unstack(_core.run_batch_stacked(part, duration, until_plan_end, record_every))
+                )
                 bar.update(len(part))
     else:
-        out = _core.run_batch(cores, duration, until_plan_end, record_every)
+        out = _unstack(_core.run_batch_stacked(cores, duration, until_plan_end, record_every))
     return [
-        FlightResult._from_core(d, c.autopilot_name, c.plan_label, c.aircraft_name, s._segments)
-        for d, c, s in zip(out, cores, simulators, strict=True)
+        FlightResult(
+            *cols,
+            end,
+            c.autopilot_name,
+            c.plan_label,
+            c.aircraft_name,
+            list(names),
+            list(s._segments),
+        )
+        for (cols, end, names), c, s in zip(out, cores, simulators, strict=True)
     ]
+
+
+#: The columns of a flight's history as ``_core`` names them, in the order of the first
+#: fields of :class:`FlightResult`.
+_COLUMNS = (
+    "t state inputs euler va alpha beta chi commands segment kind lateral_error wind_ned"
+).split()
+
+
+def _unstack(
+    out: dict[str, Any] | list[dict[str, Any]],
+) -> list[tuple[tuple[Any, ...], str, list[str]]]:
+    """``(columns, end, command_names)`` per flight from ``_core.run_batch_stacked``.
+
+    Stacked columns are cut into views per flight (no copies): flight ``i`` owns rows
+    ``offsets[i]:offsets[i + 1]`` of each column (its views keep the whole column alive).
+    Long histories come as per-flight dicts (as from ``_core.run_batch``) instead.
+    """
+    if isinstance(out, list):
+        return [(tuple(d[k] for k in _COLUMNS), d["end"], d["command_names"]) for d in out]
+    offsets: list[int] = out["offsets"]
+    ends: list[str] = out["ends"]
+    names: list[str] = out["command_names"]
+    per: int | None = out["per_flight"]
+    n = len(ends)
+    cols = [out[k] for k in _COLUMNS]
+    if per is not None:
+        # Equal lengths: one reshape per column, iterated at C speed into views.
+        parts: Iterable[tuple[Any, ...]] = zip(
+            *(list(c.reshape((n, per, *c.shape[1:]))) for c in cols), strict=True
+        )
+    else:
+        parts = (tuple(c[a:b] for c in cols) for a, b in itertools.pairwise(offsets))
+    return [(p, e, names) for p, e in zip(parts, ends, strict=True)]

@@ -109,7 +109,8 @@ impl History {
         self.t.is_empty()
     }
 
-    fn with_capacity(n: usize) -> Self {
+    /// Empty, with room for `n` samples in every column.
+    pub fn with_capacity(n: usize) -> Self {
         History {
             t: Vec::with_capacity(n),
             state: Vec::with_capacity(13 * n),
@@ -125,6 +126,23 @@ impl History {
             lateral_error: Vec::with_capacity(n),
             wind_ned: Vec::with_capacity(3 * n),
         }
+    }
+
+    /// Append the samples of `other` after those of `self` (column by column).
+    pub fn append(&mut self, other: History) {
+        self.t.extend_from_slice(&other.t);
+        self.state.extend_from_slice(&other.state);
+        self.inputs.extend_from_slice(&other.inputs);
+        self.euler.extend_from_slice(&other.euler);
+        self.va.extend_from_slice(&other.va);
+        self.alpha.extend_from_slice(&other.alpha);
+        self.beta.extend_from_slice(&other.beta);
+        self.chi.extend_from_slice(&other.chi);
+        self.commands.extend_from_slice(&other.commands);
+        self.segment.extend_from_slice(&other.segment);
+        self.kind.extend_from_slice(&other.kind);
+        self.lateral_error.extend_from_slice(&other.lateral_error);
+        self.wind_ned.extend_from_slice(&other.wind_ned);
     }
 
     fn push(&mut self, r: &StepRecord) {
@@ -898,6 +916,28 @@ mod tests {
         .chain(h.segment.iter().map(|&s| u64::from(s)))
         .chain(h.kind.iter().map(|&k| u64::from(k)))
         .collect()
+    }
+
+    /// [`History::append`] is column-by-column concatenation.
+    #[test]
+    fn append_concatenates_columns() {
+        let (a, _) = sim(0.01, 0.1, true, 1).run(0.5, false, 7).unwrap();
+        let (b, _) = sim(0.01, 0.1, false, 2).run(0.3, false, 2).unwrap();
+        let mut c = History::with_capacity(0);
+        c.append(a.clone());
+        c.append(b.clone());
+        assert_eq!(c.len(), a.len() + b.len());
+        let (ba, bb, bc) = (bits(&a), bits(&b), bits(&c));
+        // `bits` lists the columns one after another: compare column by column.
+        let widths = [1, 13, 4, 3, 1, 1, 1, 1, 6, 1, 3, 1, 1];
+        let (mut ia, mut ib, mut ic) = (0, 0, 0);
+        for w in widths {
+            let (na, nb) = (w * a.len(), w * b.len());
+            assert_eq!(&bc[ic..ic + na], &ba[ia..ia + na]);
+            assert_eq!(&bc[ic + na..ic + na + nb], &bb[ib..ib + nb]);
+            (ia, ib, ic) = (ia + na, ib + nb, ic + na + nb);
+        }
+        assert_eq!(ic, bc.len());
     }
 
     /// [`Ends::of4`] against [`Ends::of`] bit for bit: states near trim and anywhere
