@@ -869,6 +869,21 @@ mod tests {
     use nalgebra::Vector2;
 
     fn sim(dt: f64, turns: f64, gusts: bool, seed: u64) -> Simulator {
+        let wind = if gusts {
+            WindModel::from_table(
+                Vector3::new(0.0, 3.0, 0.0),
+                GustIntensity::Light,
+                150.0,
+                seed,
+            )
+            .unwrap()
+        } else {
+            WindModel::calm()
+        };
+        sim_in(dt, turns, wind, seed)
+    }
+
+    fn sim_in(dt: f64, turns: f64, wind: WindModel, seed: u64) -> Simulator {
         let d = Dynamics::new(AircraftParams::aerosonde(), dt).unwrap();
         let ap =
             Autopilot::design(&d, 25.0, &DesignSpec::default(), AutopilotConfig::ratc()).unwrap();
@@ -882,17 +897,6 @@ mod tests {
         }
         .plan()
         .unwrap();
-        let wind = if gusts {
-            WindModel::from_table(
-                Vector3::new(0.0, 3.0, 0.0),
-                GustIntensity::Light,
-                150.0,
-                seed,
-            )
-            .unwrap()
-        } else {
-            WindModel::calm()
-        };
         let m = PathManager::new(&plan).unwrap();
         Simulator::new(d, ap, m, Follower::default(), wind, seed).unwrap()
     }
@@ -1020,6 +1024,46 @@ mod tests {
             }
         }
         assert!(clamped > 50 && slow > 50, "{clamped} clamped, {slow} slow");
+    }
+
+    /// Lock-step groups of gusty aircraft only (different intensities, altitude rows and
+    /// steady winds in one group), two groups at dt = 0.05, plans ending at different
+    /// steps and a ragged last group: every result bit-identical to the simulator's own
+    /// run, on 1 and 2 threads.
+    #[test]
+    fn lock_step_gusty_groups_are_bit_identical_to_single_runs() {
+        let make = || -> Vec<Simulator> {
+            (0..14)
+                .map(|i| {
+                    let (intensity, agl) = match i % 3 {
+                        0 => (GustIntensity::Light, 150.0),
+                        1 => (GustIntensity::Moderate, 150.0),
+                        _ => (GustIntensity::Moderate, 600.0),
+                    };
+                    let steady = Vector3::new(0.5 * i as f64, 3.0, 0.0);
+                    let w = WindModel::from_table(steady, intensity, agl, i as u64).unwrap();
+                    let dt = if (4..12).contains(&i) { 0.05 } else { 0.01 };
+                    sim_in(dt, 0.05 + 0.03 * i as f64, w, i as u64)
+                })
+                .collect()
+        };
+        let single: Vec<_> = make()
+            .into_iter()
+            .map(|mut s| s.run(20.0, true, 2).unwrap())
+            .collect();
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut sims = make();
+            let batch = pool.install(|| run_batch(&mut sims, 20.0, true, 2));
+            for (i, (b, s)) in batch.iter().zip(&single).enumerate() {
+                let (hb, eb) = b.as_ref().unwrap();
+                assert_eq!(eb, &s.1, "run {i}");
+                assert_eq!(bits(hb), bits(&s.0), "run {i}, {threads} thread(s)");
+            }
+        }
     }
 
     /// Lock-step groups with plans ending at different steps (lanes leaving the group one
