@@ -441,7 +441,8 @@ impl Simulator {
         let next = self
             .dynamics
             .step_from(&self.x, &b.r_bi, &b.air, &b.inputs, &b.wind);
-        self.end_step(&b, next)
+        self.end_step(&b, next)?;
+        Ok(*self.last.as_ref().expect("just recorded"))
     }
 
     /// The part of a step before the dynamics: guidance, wind, autopilot.
@@ -509,9 +510,9 @@ impl Simulator {
     }
 
     /// The part of a step after the dynamics (`next`, the state at its end): errors,
-    /// record, what the next step reuses.
+    /// record (kept as [`Simulator::last`]), what the next step reuses.
     #[inline]
-    fn end_step(&mut self, b: &Begun, next: State) -> Result<StepRecord> {
+    fn end_step(&mut self, b: &Begun, next: State) -> Result<()> {
         self.end_step_with(b, next, |x| Ends::of(x, &b.wind))
     }
 
@@ -523,7 +524,7 @@ impl Simulator {
         b: &Begun,
         next: State,
         ends: impl FnOnce(&State) -> Ends,
-    ) -> Result<StepRecord> {
+    ) -> Result<()> {
         let Begun {
             cmd,
             wind,
@@ -566,7 +567,7 @@ impl Simulator {
                 lambda * (radius - d1)
             }
         };
-        let rec = StepRecord {
+        self.last = Some(StepRecord {
             t: self.t,
             state: self.x,
             inputs,
@@ -585,9 +586,8 @@ impl Simulator {
             kind: kind_code(cmd.kind),
             lateral_error,
             wind_ned: wind,
-        };
-        self.last = Some(rec);
-        Ok(rec)
+        });
+        Ok(())
     }
 
     /// The frame of the line segment `index` (direction `dir`), formed on its first step.
@@ -619,8 +619,13 @@ impl Simulator {
     ) -> Result<(History, RunEnd)> {
         let mut r = RunLoop::new(self, duration, stop_at_plan_end, record_every)?;
         while !r.done() {
-            let rec = self.step();
-            if r.after(self, rec)? {
+            // `step`, the record left in `self.last` (not copied out).
+            let b = self.begin_step(None);
+            let next = self
+                .dynamics
+                .step_from(&self.x, &b.r_bi, &b.air, &b.inputs, &b.wind);
+            let ended = self.end_step(&b, next);
+            if r.after(self, ended)? {
                 break;
             }
         }
@@ -668,18 +673,20 @@ impl RunLoop {
         self.k >= self.n
     }
 
-    /// Account for the outcome of the next step of `sim`: `Ok(true)` if the run ends here
-    /// (plan finished), an error if the step failed or left the envelope.
-    fn after(&mut self, sim: &Simulator, rec: Result<StepRecord>) -> Result<bool> {
-        let rec = rec?;
+    /// Account for the outcome of the next step of `sim` (its record in `sim.last`):
+    /// `Ok(true)` if the run ends here (plan finished), an error if the step failed or
+    /// left the envelope.
+    fn after(&mut self, sim: &Simulator, ended: Result<()>) -> Result<bool> {
+        ended?;
+        let rec = sim.last.as_ref().expect("a step was made");
         self.k += 1;
         let k = self.k;
         if k % self.record_every == 0 {
-            self.h.push(&rec);
+            self.h.push(rec);
         }
         if self.stop_at_plan_end && sim.manager.finished() {
             if k % self.record_every != 0 {
-                self.h.push(&rec);
+                self.h.push(rec);
             }
             self.end = RunEnd::PlanFinished;
             return Ok(true);
