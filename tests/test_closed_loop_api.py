@@ -68,9 +68,9 @@ def test_batch_equals_single_runs(aerosonde: wl.Aircraft) -> None:
 def test_batch_results_equal_single_runs_field_by_field(
     aerosonde: wl.Aircraft, duration: float, until_plan_end: bool, every: int
 ) -> None:
-    """Short histories come stacked from Rust and are cut per flight: plans ending at
-    different times (ragged), equal lengths, and no samples at all; every field of every
-    result as a single run gives it."""
+    """Short histories come stacked from Rust and are cut per flight (nine flights: the
+    reshaped path for equal lengths): plans ending at different times (ragged), equal
+    lengths, and no samples at all; every field of every result as a single run gives it."""
 
     def make() -> list[wl.Simulator]:
         return [
@@ -80,7 +80,7 @@ def test_batch_results_equal_single_runs_field_by_field(
                 wl.plans.circle(turns=turns),
                 wl.Wind(WIND, "light", seed=i) if i % 2 else None,
             )
-            for i, turns in enumerate((0.05, 0.15, 0.1, 0.2, 0.05))
+            for i, turns in enumerate((0.05, 0.15, 0.1, 0.2, 0.05, 0.1, 0.05, 0.15, 0.1))
         ]
 
     batch = wl.run_batch(make(), duration, until_plan_end, every)

@@ -491,8 +491,9 @@ def _unstack(
     per: int | None = out["per_flight"]
     n = len(ends)
     cols = [out[k] for k in _COLUMNS]
-    if per is not None:
-        # Equal lengths: one reshape per column, iterated at C speed into views.
+    if per is not None and n >= 8:
+        # Equal lengths: one reshape per column, iterated at C speed into views (for a
+        # few flights plain slices are cheaper).
         parts: Iterable[tuple[Any, ...]] = zip(
             *(list(c.reshape((n, per, *c.shape[1:]))) for c in cols), strict=True
         )
