@@ -294,6 +294,27 @@ const INV: [f64; 64] = {
 const SERIES_FIXED_H: f64 = 0.02;
 /// Terms of the fixed-length series.
 const SERIES_FIXED_TERMS: usize = 11;
+/// Up to this `h` (the book's rows at airspeeds to ~30 m/s with dt = 0.01 s) the
+/// fixed-length series needs only [`SERIES_SHORT_TERMS`] terms: `(2h)^n / n!` is below
+/// 1.1e-20 at the first term left out, so the sum keeps its bits (unit test).
+const SERIES_SHORT_H: f64 = 0.006;
+/// Terms of the short fixed-length series.
+const SERIES_SHORT_TERMS: usize = 8;
+
+/// The first `N` terms of the series of [`second_order_q`], without tests.
+#[inline(always)]
+fn second_order_q_terms<const N: usize>(h: f64) -> [f64; 3] {
+    let hk = [h, h * h, h * h * h];
+    let mut q = [0.0; 3];
+    let mut p = 2.0;
+    for n in 0..N {
+        for k in 0..3 {
+            q[k] += p * hk[k] * INV[n + k + 1];
+        }
+        p *= -2.0 * h * INV[n + 1];
+    }
+    q
+}
 
 /// `2 int_0^h s^k e^{-2s} ds` for k = 0, 1, 2 (the discrete noise covariance entries of
 /// the second-order filter), accurate for every `h >= 0`.
@@ -306,22 +327,20 @@ fn second_order_q(h: f64) -> [f64; 3] {
         // small h, where the closed forms lose digits. The three k share
         // p_n = 2 (-2h)^n / n!: term (k, n) = p_n h^(k+1) / (n+k+1). Summed until every
         // new term is below 1e-18 of its sum.
-        let hk = [h, h * h, h * h * h];
-        let mut q = [0.0; 3];
-        let mut p = 2.0;
         if h <= SERIES_FIXED_H {
             // The usual case (Va dt / L <= 0.02): a fixed number of terms, no tests and no
             // mispredicted loop exit. Terms past the adaptive stop are below 1e-18 of
             // their sum (less than half an ulp) and leave it unchanged, so this gives
             // the adaptive loop's bits (unit test).
-            for n in 0..SERIES_FIXED_TERMS {
-                for k in 0..3 {
-                    q[k] += p * hk[k] * INV[n + k + 1];
-                }
-                p *= -2.0 * h * INV[n + 1];
-            }
-            return q;
+            return if h <= SERIES_SHORT_H {
+                second_order_q_terms::<SERIES_SHORT_TERMS>(h)
+            } else {
+                second_order_q_terms::<SERIES_FIXED_TERMS>(h)
+            };
         }
+        let hk = [h, h * h, h * h * h];
+        let mut q = [0.0; 3];
+        let mut p = 2.0;
         for n in 0..60 {
             let mut done = true;
             for k in 0..3 {

@@ -242,6 +242,22 @@ fn fixed_length_series_has_the_adaptive_bits() {
             assert_eq!(a[k].to_bits(), b[k].to_bits(), "h = {h:e}, k = {k}");
         }
     }
+    // Linear sweeps of the short series' range and across its bound, and the floats
+    // next to both bounds.
+    let mut hs: Vec<f64> = (1..=200_000)
+        .map(|i| SERIES_SHORT_H * i as f64 / 200_000.0)
+        .chain((0..=20_000).map(|i| SERIES_SHORT_H * (0.99 + 0.02 * i as f64 / 20_000.0)))
+        .collect();
+    for b in [SERIES_SHORT_H, SERIES_FIXED_H] {
+        let u = b.to_bits();
+        hs.extend((u - 50..=u + 50).map(f64::from_bits));
+    }
+    for h in hs {
+        let (a, b) = (second_order_q(h), adaptive(h));
+        for k in 0..3 {
+            assert_eq!(a[k].to_bits(), b[k].to_bits(), "h = {h:e}, k = {k}");
+        }
+    }
 }
 
 /// `P = Phi P Phi^T + Q` with the continuous stationary covariance for every step: the
