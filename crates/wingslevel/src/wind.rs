@@ -541,6 +541,7 @@ fn step_lateral_e(x: &mut [f64; 2], h: f64, e: f64, l: (f64, f64, f64), n1: f64,
 }
 
 /// One standard normal draw.
+#[inline]
 fn normal(rng: &mut Pcg64) -> f64 {
     StandardNormal.sample(rng)
 }
