@@ -2,8 +2,8 @@
 //! wind -> RK4 -> errors, all in Rust, with time histories recorded as columns.
 
 use crate::autopilot::{ApOutput, Autopilot, Measured};
-use crate::dynamics::lanes::{F4, LANES, V3};
-use crate::dynamics::{Air4, AirData, Dynamics};
+use crate::dynamics::lanes::{F4, LANES, V3, mat_vec};
+use crate::dynamics::{Air4, AirData, Dynamics, air4, rotation4};
 use crate::error::{Error, Result};
 use crate::guidance::line::LineFrame;
 use crate::guidance::orbit::orbit_course_command_d;
@@ -109,7 +109,8 @@ impl History {
         self.t.is_empty()
     }
 
-    fn with_capacity(n: usize) -> Self {
+    /// Empty, with room for `n` samples in every column.
+    pub fn with_capacity(n: usize) -> Self {
         History {
             t: Vec::with_capacity(n),
             state: Vec::with_capacity(13 * n),
@@ -125,6 +126,23 @@ impl History {
             lateral_error: Vec::with_capacity(n),
             wind_ned: Vec::with_capacity(3 * n),
         }
+    }
+
+    /// Append the samples of `other` after those of `self` (column by column).
+    pub fn append(&mut self, other: History) {
+        self.t.extend_from_slice(&other.t);
+        self.state.extend_from_slice(&other.state);
+        self.inputs.extend_from_slice(&other.inputs);
+        self.euler.extend_from_slice(&other.euler);
+        self.va.extend_from_slice(&other.va);
+        self.alpha.extend_from_slice(&other.alpha);
+        self.beta.extend_from_slice(&other.beta);
+        self.chi.extend_from_slice(&other.chi);
+        self.commands.extend_from_slice(&other.commands);
+        self.segment.extend_from_slice(&other.segment);
+        self.kind.extend_from_slice(&other.kind);
+        self.lateral_error.extend_from_slice(&other.lateral_error);
+        self.wind_ned.extend_from_slice(&other.wind_ned);
     }
 
     fn push(&mut self, r: &StepRecord) {
@@ -233,6 +251,71 @@ impl Kinematics {
             vg: self.vg,
             h: -x[state::PD],
         }
+    }
+}
+
+/// [`Kinematics`] of four states (rotation `r` row-major, as [`rotation4`]), lane by lane:
+/// every lane performs exactly the operations of [`Kinematics::of`] in the same order, libm
+/// calls one per lane.
+#[inline(always)]
+fn kinematics4(x: &[F4; 13], r: &[[F4; 3]; 3]) -> [Kinematics; LANES] {
+    use state::{E0, E1, E2, E3};
+    // `state::euler_from_quat`.
+    let n = (x[E0] * x[E0] + x[E1] * x[E1] + x[E2] * x[E2] + x[E3] * x[E3]).sqrt();
+    let (e0, e1, e2, e3) = (x[E0] / n, x[E1] / n, x[E2] / n, x[E3] / n);
+    let phi_y = 2.0 * (e0 * e1 + e2 * e3);
+    let phi_x = e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2;
+    let sin_theta = 2.0 * (e0 * e2 - e1 * e3);
+    let psi_y = 2.0 * (e0 * e3 + e1 * e2);
+    let psi_x = e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3;
+    // `r_bi * uvw`, course and ground speed.
+    let v = mat_vec(r, &[x[state::U], x[state::V], x[state::W]]);
+    let vg = (v[0] * v[0] + v[1] * v[1]).sqrt();
+    std::array::from_fn(|l| Kinematics {
+        phi: phi_y.0[l].atan2(phi_x.0[l]),
+        theta: sin_theta.0[l].clamp(-1.0, 1.0).asin(),
+        psi: psi_y.0[l].atan2(psi_x.0[l]),
+        chi: v[1].0[l].atan2(v[0].0[l]),
+        vg: vg.0[l],
+    })
+}
+
+/// What [`Simulator::end_step`] forms for the state at the step's end: its rotation body
+/// to NED, kinematics and air data in the step's wind.
+#[derive(Debug, Clone, Copy)]
+struct Ends {
+    r_bi: Matrix3<f64>,
+    kin: Kinematics,
+    air: AirData,
+}
+
+impl Ends {
+    /// As [`Simulator::end_step`] forms them for the state `x` in `wind`.
+    #[inline]
+    fn of(x: &State, wind: &Vector3<f64>) -> Self {
+        let r_bi = state::rotation_body_to_ned(x);
+        let air = air_data_r(x, &r_bi, wind);
+        let kin = Kinematics::of(x, &r_bi);
+        Ends { r_bi, kin, air }
+    }
+
+    /// [`Ends::of`] for four states (lanes of `x`) in four winds (lanes of `wind`), lane
+    /// by lane: every lane is bit-identical to [`Ends::of`] of that lane alone.
+    #[inline]
+    fn of4(x: &[F4; 13], wind: &V3) -> [Self; LANES] {
+        let r = rotation4(x);
+        let air = air4(x, &r, wind);
+        let kin = kinematics4(x, &r);
+        std::array::from_fn(|l| Ends {
+            r_bi: Matrix3::from_fn(|i, j| r[i][j].0[l]),
+            kin: kin[l],
+            air: AirData {
+                va: air.va.0[l],
+                alpha: air.alpha.0[l],
+                beta: air.beta.0[l],
+                v_air: Vector3::new(air.v_air[0].0[l], air.v_air[1].0[l], air.v_air[2].0[l]),
+            },
+        })
     }
 }
 
@@ -358,7 +441,8 @@ impl Simulator {
         let next = self
             .dynamics
             .step_from(&self.x, &b.r_bi, &b.air, &b.inputs, &b.wind);
-        self.end_step(&b, next)
+        self.end_step(&b, next)?;
+        Ok(*self.last.as_ref().expect("just recorded"))
     }
 
     /// The part of a step before the dynamics: guidance, wind, autopilot.
@@ -426,9 +510,21 @@ impl Simulator {
     }
 
     /// The part of a step after the dynamics (`next`, the state at its end): errors,
-    /// record, what the next step reuses.
+    /// record (kept as [`Simulator::last`]), what the next step reuses.
     #[inline]
-    fn end_step(&mut self, b: &Begun, next: State) -> Result<StepRecord> {
+    fn end_step(&mut self, b: &Begun, next: State) -> Result<()> {
+        self.end_step_with(b, next, |x| Ends::of(x, &b.wind))
+    }
+
+    /// [`Simulator::end_step`] with what it forms for the new state given by `ends`
+    /// (called with it once the state is known to be finite).
+    #[inline]
+    fn end_step_with(
+        &mut self,
+        b: &Begun,
+        next: State,
+        ends: impl FnOnce(&State) -> Ends,
+    ) -> Result<()> {
         let Begun {
             cmd,
             wind,
@@ -446,9 +542,11 @@ impl Simulator {
             });
         }
         self.x = next;
-        let r1 = state::rotation_body_to_ned(&self.x);
-        let air1 = air_data_r(&self.x, &r1, &wind);
-        let kin1 = Kinematics::of(&self.x, &r1);
+        let Ends {
+            r_bi: r1,
+            kin: kin1,
+            air: air1,
+        } = ends(&self.x);
         self.cache = Some(Cache {
             r_bi: r1,
             kin: kin1,
@@ -469,7 +567,7 @@ impl Simulator {
                 lambda * (radius - d1)
             }
         };
-        let rec = StepRecord {
+        self.last = Some(StepRecord {
             t: self.t,
             state: self.x,
             inputs,
@@ -488,9 +586,8 @@ impl Simulator {
             kind: kind_code(cmd.kind),
             lateral_error,
             wind_ned: wind,
-        };
-        self.last = Some(rec);
-        Ok(rec)
+        });
+        Ok(())
     }
 
     /// The frame of the line segment `index` (direction `dir`), formed on its first step.
@@ -522,8 +619,13 @@ impl Simulator {
     ) -> Result<(History, RunEnd)> {
         let mut r = RunLoop::new(self, duration, stop_at_plan_end, record_every)?;
         while !r.done() {
-            let rec = self.step();
-            if r.after(self, rec)? {
+            // `step`, the record left in `self.last` (not copied out).
+            let b = self.begin_step(None);
+            let next = self
+                .dynamics
+                .step_from(&self.x, &b.r_bi, &b.air, &b.inputs, &b.wind);
+            let ended = self.end_step(&b, next);
+            if r.after(self, ended)? {
                 break;
             }
         }
@@ -571,18 +673,20 @@ impl RunLoop {
         self.k >= self.n
     }
 
-    /// Account for the outcome of the next step of `sim`: `Ok(true)` if the run ends here
-    /// (plan finished), an error if the step failed or left the envelope.
-    fn after(&mut self, sim: &Simulator, rec: Result<StepRecord>) -> Result<bool> {
-        let rec = rec?;
+    /// Account for the outcome of the next step of `sim` (its record in `sim.last`):
+    /// `Ok(true)` if the run ends here (plan finished), an error if the step failed or
+    /// left the envelope.
+    fn after(&mut self, sim: &Simulator, ended: Result<()>) -> Result<bool> {
+        ended?;
+        let rec = sim.last.as_ref().expect("a step was made");
         self.k += 1;
         let k = self.k;
         if k % self.record_every == 0 {
-            self.h.push(&rec);
+            self.h.push(rec);
         }
         if self.stop_at_plan_end && sim.manager.finished() {
             if k % self.record_every != 0 {
-                self.h.push(&rec);
+                self.h.push(rec);
             }
             self.end = RunEnd::PlanFinished;
             return Ok(true);
@@ -657,6 +761,7 @@ fn run_group(
         }
         begun.clear();
         begun.extend(act[..na].iter().map(|&i| sims[i].begin_step(None)));
+        let mut ends: Option<[Ends; LANES]> = None;
         if na == 1 {
             let (s, b) = (&sims[act[0]], &begun[0]);
             next[0] = s
@@ -686,9 +791,14 @@ fn run_group(
             for (l, nl) in next.iter_mut().enumerate().take(na) {
                 *nl = State::from_fn(|c, _| x4[c].0[l]);
             }
+            // The end-of-step rotation, kinematics and air data, in lanes too.
+            ends = Some(Ends::of4(&x4, &w));
         }
         for (j, &i) in act[..na].iter().enumerate() {
-            let rec = sims[i].end_step(&begun[j], next[j]);
+            let rec = match &ends {
+                Some(e) => sims[i].end_step_with(&begun[j], next[j], |_| e[j]),
+                None => sims[i].end_step(&begun[j], next[j]),
+            };
             let r = runs[i].as_mut().expect("active run");
             match r.after(sims[i], rec) {
                 Ok(false) => {}
@@ -766,6 +876,21 @@ mod tests {
     use nalgebra::Vector2;
 
     fn sim(dt: f64, turns: f64, gusts: bool, seed: u64) -> Simulator {
+        let wind = if gusts {
+            WindModel::from_table(
+                Vector3::new(0.0, 3.0, 0.0),
+                GustIntensity::Light,
+                150.0,
+                seed,
+            )
+            .unwrap()
+        } else {
+            WindModel::calm()
+        };
+        sim_in(dt, turns, wind, seed)
+    }
+
+    fn sim_in(dt: f64, turns: f64, wind: WindModel, seed: u64) -> Simulator {
         let d = Dynamics::new(AircraftParams::aerosonde(), dt).unwrap();
         let ap =
             Autopilot::design(&d, 25.0, &DesignSpec::default(), AutopilotConfig::ratc()).unwrap();
@@ -779,17 +904,6 @@ mod tests {
         }
         .plan()
         .unwrap();
-        let wind = if gusts {
-            WindModel::from_table(
-                Vector3::new(0.0, 3.0, 0.0),
-                GustIntensity::Light,
-                150.0,
-                seed,
-            )
-            .unwrap()
-        } else {
-            WindModel::calm()
-        };
         let m = PathManager::new(&plan).unwrap();
         Simulator::new(d, ap, m, Follower::default(), wind, seed).unwrap()
     }
@@ -813,6 +927,150 @@ mod tests {
         .chain(h.segment.iter().map(|&s| u64::from(s)))
         .chain(h.kind.iter().map(|&k| u64::from(k)))
         .collect()
+    }
+
+    /// [`History::append`] is column-by-column concatenation.
+    #[test]
+    fn append_concatenates_columns() {
+        let (a, _) = sim(0.01, 0.1, true, 1).run(0.5, false, 7).unwrap();
+        let (b, _) = sim(0.01, 0.1, false, 2).run(0.3, false, 2).unwrap();
+        let mut c = History::with_capacity(0);
+        c.append(a.clone());
+        c.append(b.clone());
+        assert_eq!(c.len(), a.len() + b.len());
+        let (ba, bb, bc) = (bits(&a), bits(&b), bits(&c));
+        // `bits` lists the columns one after another: compare column by column.
+        let widths = [1, 13, 4, 3, 1, 1, 1, 1, 6, 1, 3, 1, 1];
+        let (mut ia, mut ib, mut ic) = (0, 0, 0);
+        for w in widths {
+            let (na, nb) = (w * a.len(), w * b.len());
+            assert_eq!(&bc[ic..ic + na], &ba[ia..ia + na]);
+            assert_eq!(&bc[ic + na..ic + na + nb], &bb[ib..ib + nb]);
+            (ia, ib, ic) = (ia + na, ib + nb, ic + na + nb);
+        }
+        assert_eq!(ic, bc.len());
+    }
+
+    /// [`Ends::of4`] against [`Ends::of`] bit for bit: states near trim and anywhere
+    /// (incl. near-vertical attitudes, where the pitch clamp acts, and the air moving with
+    /// the aircraft, below `VA_MIN`), unnormalised quaternions, random winds.
+    #[test]
+    fn ends_in_lanes_are_bit_identical() {
+        let mut s: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut rnd = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let t = sim(0.01, 1.0, false, 0).x;
+        let (mut clamped, mut slow) = (0, 0);
+        for case in 0..2000 {
+            let mut xs = [t; LANES];
+            let mut ws = [Vector3::zeros(); LANES];
+            for l in 0..LANES {
+                let x = &mut xs[l];
+                for i in 0..6 {
+                    x[i] += 60.0 * rnd();
+                }
+                for i in state::E0..=state::E3 {
+                    x[i] += rnd();
+                }
+                if case % 5 == 0 {
+                    // pitch +-90 deg: 2 (e0 e2 - e1 e3) at or beyond +-1 by round-off
+                    let a = std::f64::consts::FRAC_1_SQRT_2 * (1.0 + 1e-16 * rnd());
+                    x[state::E0] = a;
+                    x[state::E1] = 0.0;
+                    x[state::E2] = if l % 2 == 0 { a } else { -a };
+                    x[state::E3] = 0.0;
+                } else if case % 5 != 1 {
+                    crate::dynamics::normalize_quat(x);
+                }
+                ws[l] = Vector3::new(10.0 * rnd(), 10.0 * rnd(), 2.0 * rnd());
+                if case % 7 == 3 {
+                    let r = state::rotation_body_to_ned(x);
+                    ws[l] = r * Vector3::new(x[state::U], x[state::V], x[state::W])
+                        + Vector3::new(1e-7, 0.0, 0.0) * rnd();
+                }
+            }
+            let x4: [F4; 13] = std::array::from_fn(|c| F4(std::array::from_fn(|l| xs[l][c])));
+            let w4: V3 = std::array::from_fn(|c| F4(std::array::from_fn(|l| ws[l][c])));
+            let got = Ends::of4(&x4, &w4);
+            for l in 0..LANES {
+                let want = Ends::of(&xs[l], &ws[l]);
+                let g = &got[l];
+                let a = [
+                    g.kin.phi,
+                    g.kin.theta,
+                    g.kin.psi,
+                    g.kin.chi,
+                    g.kin.vg,
+                    g.air.va,
+                    g.air.alpha,
+                    g.air.beta,
+                ];
+                let b = [
+                    want.kin.phi,
+                    want.kin.theta,
+                    want.kin.psi,
+                    want.kin.chi,
+                    want.kin.vg,
+                    want.air.va,
+                    want.air.alpha,
+                    want.air.beta,
+                ];
+                let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&a), bits(&b), "case {case}, lane {l}");
+                assert_eq!(bits(g.r_bi.as_slice()), bits(want.r_bi.as_slice()));
+                assert_eq!(
+                    bits(g.air.v_air.as_slice()),
+                    bits(want.air.v_air.as_slice())
+                );
+                clamped += usize::from(want.kin.theta.abs() == std::f64::consts::FRAC_PI_2);
+                slow += usize::from(want.air.va < crate::dynamics::aero::VA_MIN);
+            }
+        }
+        assert!(clamped > 50 && slow > 50, "{clamped} clamped, {slow} slow");
+    }
+
+    /// Lock-step groups of gusty aircraft only (different intensities, altitude rows and
+    /// steady winds in one group), two groups at dt = 0.05, plans ending at different
+    /// steps and a ragged last group: every result bit-identical to the simulator's own
+    /// run, on 1 and 2 threads.
+    #[test]
+    fn lock_step_gusty_groups_are_bit_identical_to_single_runs() {
+        let make = || -> Vec<Simulator> {
+            (0..14)
+                .map(|i| {
+                    let (intensity, agl) = match i % 3 {
+                        0 => (GustIntensity::Light, 150.0),
+                        1 => (GustIntensity::Moderate, 150.0),
+                        _ => (GustIntensity::Moderate, 600.0),
+                    };
+                    let steady = Vector3::new(0.5 * i as f64, 3.0, 0.0);
+                    let w = WindModel::from_table(steady, intensity, agl, i as u64).unwrap();
+                    let dt = if (4..12).contains(&i) { 0.05 } else { 0.01 };
+                    sim_in(dt, 0.05 + 0.03 * i as f64, w, i as u64)
+                })
+                .collect()
+        };
+        let single: Vec<_> = make()
+            .into_iter()
+            .map(|mut s| s.run(20.0, true, 2).unwrap())
+            .collect();
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut sims = make();
+            let batch = pool.install(|| run_batch(&mut sims, 20.0, true, 2));
+            for (i, (b, s)) in batch.iter().zip(&single).enumerate() {
+                let (hb, eb) = b.as_ref().unwrap();
+                assert_eq!(eb, &s.1, "run {i}");
+                assert_eq!(bits(hb), bits(&s.0), "run {i}, {threads} thread(s)");
+            }
+        }
     }
 
     /// Lock-step groups with plans ending at different steps (lanes leaving the group one
