@@ -75,7 +75,7 @@ def blended(
         and not for every airframe: it also removes the weathercock's natural sideslip
         stiffness, and on ``aerosonde_weak_sideforce`` (RATC turns need 30-45 deg of
         sideslip) the rudder saturates for a third or more of the rectangle and the
-        lateral error reaches 190 m.
+        lateral error reaches about 180 m.
     gains : mapping, optional
         Explicit gains (names as in ``spec.gains(aircraft)``); loops not named are zero.
     name : str, optional

@@ -491,7 +491,7 @@ fn ratc_heading_step_matches_designed_second_order() {
 /// The sample-and-hold of the digital loop matters at wn 15: at zeta 0.707 (designed
 /// overshoot 4.33 %) the decoupled airframe with the plain PD overshoots 4.32 % at
 /// dt 0.5 ms, 4.56 % at 2 ms and about 5.8 % at 10 ms. The compensated full-airframe check
-/// therefore runs at [`DT_ROLL`] (measured: 4.56 % at zeta 0.707, 10.0 % vs 9.48 % at
+/// therefore runs at [`DT_ROLL`] (measured: 4.56 % at zeta 0.707, 9.78 % vs 9.48 % at
 /// zeta 0.6; rise times within 2 %).
 ///
 /// On the full Aerosonde with the plain PD the overshoot is too large (5.75 % against

@@ -33,7 +33,14 @@
 //! cross-control terms and are solved together. The trim values (`C_p_0`, `C_r_0`,
 //! propeller torque) are already in `delta_a*`, `delta_r*`; the small inertial terms
 //! (`Gamma_1 p q` ...) are not cancelled. Surface saturation still applies afterwards, so
-//! the cancellation is exact only while the surfaces are inside their limits.
+//! the cancellation is exact only while the surfaces are inside their limits; the aileron
+//! is recomputed for the rudder actually commanded after the rudder's saturation (the
+//! rudder's cross term keeps the unsaturated aileron, a second-order effect).
+//!
+//! Assumptions: the law feeds back the air-relative sideslip and the body rates as the
+//! simulator knows them (no sensor model); a real aircraft needs a sideslip vane or an
+//! estimate. The loop gains are designed at the trim airspeed, so the "designed response"
+//! holds there, while the cancellation itself holds at any airspeed.
 
 use super::Measured;
 use crate::dynamics::rigid_body::gammas;
@@ -133,6 +140,14 @@ impl MomentCompensation {
         let delta_a = (u_a + f_a - self.roll_dr * (u_r + f_r)) / self.determinant(kappa);
         let delta_r = u_r + f_r - kappa * self.yaw_da * delta_a;
         Compensated { delta_a, delta_r }
+    }
+
+    /// The aileron about trim for the roll-loop output `u_a` once the rudder about trim is
+    /// known (`rudder`, e.g. after its saturation): the first line of the pair alone.
+    #[inline]
+    pub fn aileron_for(&self, u_a: f64, rudder: f64, m: &Measured) -> f64 {
+        let k = if m.va > 1.0 { self.half_b / m.va } else { 0.0 };
+        u_a - (self.roll_beta * m.beta + self.roll_r * k * m.r) - self.roll_dr * rudder
     }
 }
 

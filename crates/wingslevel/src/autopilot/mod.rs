@@ -331,20 +331,10 @@ impl Autopilot {
             0.0
         };
 
-        // Roll loop.
+        // Roll loop and rudder: the loop outputs about trim, with the integrators at their
+        // previous values first.
         let e_phi = wrap_pi(phi_c - m.phi);
-        let roll_i = if g.roll_ki != 0.0 {
-            let raw = self.trim.delta_a + g.roll_kp * e_phi - g.roll_kd * m.p
-                + g.roll_ki * self.roll_int.value;
-            let ss = sat_sign(raw, self.delta_a_max);
-            let lim = self.delta_a_max / g.roll_ki.abs();
-            g.roll_ki * self.roll_int.update(e_phi, dt, lim, ss, g.roll_ki.signum())
-        } else {
-            0.0
-        };
-        let u_a = g.roll_kp * e_phi - g.roll_kd * m.p + roll_i;
-
-        // Rudder: heading PD share plus the AOTC rudder share.
+        let roll_pd = g.roll_kp * e_phi - g.roll_kd * m.p;
         let psi_c = if self.cfg.course_compensation {
             wrap_pi(chi_s - wrap_pi(m.chi - m.psi))
         } else {
@@ -355,38 +345,64 @@ impl Autopilot {
         } else {
             0.0
         };
+        let sideslip_hold = kappa < 1.0 && self.cfg.aotc_rudder == AotcRudder::SideslipHold;
         let r_aotc = if kappa < 1.0 {
             match self.cfg.aotc_rudder {
                 AotcRudder::YawDamper => {
                     g.yaw_damper_kr * self.washout.update(m.r, g.yaw_damper_pole, dt)
                 }
-                AotcRudder::SideslipHold => {
-                    let lim = if g.sideslip_ki.abs() > 0.0 {
-                        self.delta_r_max / g.sideslip_ki.abs()
-                    } else {
-                        0.0
-                    };
-                    let raw = -g.sideslip_kp * m.beta + g.sideslip_ki * self.beta_int.value;
-                    let ss = sat_sign(raw, self.delta_r_max);
-                    let i = self
-                        .beta_int
-                        .update(-m.beta, dt, lim, ss, g.sideslip_ki.signum());
-                    -g.sideslip_kp * m.beta + g.sideslip_ki * i
-                }
+                AotcRudder::SideslipHold => -g.sideslip_kp * m.beta,
             }
         } else {
             0.0
         };
-        let u_r = kappa * r_ratc + (1.0 - kappa) * r_aotc;
-        let (u_a, u_r) = match &self.compensation {
-            Some(mc) => {
-                let c = mc.apply(u_a, u_r, kappa, m);
-                (c.delta_a, c.delta_r)
+        // Deflections about trim for given integral terms: the blend, then the moment
+        // compensation (which couples the two surfaces).
+        let comp = self.compensation;
+        let deflect = |roll_i: f64, beta_i: f64| -> (f64, f64, f64) {
+            let u_a = roll_pd + roll_i;
+            let u_r = kappa * r_ratc + (1.0 - kappa) * (r_aotc + beta_i);
+            match &comp {
+                Some(mc) => {
+                    let c = mc.apply(u_a, u_r, kappa, m);
+                    (u_a, c.delta_a, c.delta_r)
+                }
+                None => (u_a, u_a, u_r),
             }
-            None => (u_a, u_r),
         };
-        let delta_a = sat(self.trim.delta_a + u_a, self.delta_a_max);
-        let delta_r = sat(self.trim.delta_r + u_r, self.delta_r_max);
+        // Conditional integration sees the saturation of the surface commands as they will
+        // be sent (trim, blend and compensation included).
+        let (_, a0, r0) = deflect(
+            g.roll_ki * self.roll_int.value,
+            g.sideslip_ki * self.beta_int.value,
+        );
+        let roll_i = if g.roll_ki != 0.0 {
+            let ss = sat_sign(self.trim.delta_a + a0, self.delta_a_max);
+            let lim = self.delta_a_max / g.roll_ki.abs();
+            g.roll_ki * self.roll_int.update(e_phi, dt, lim, ss, g.roll_ki.signum())
+        } else {
+            0.0
+        };
+        let beta_i = if sideslip_hold && g.sideslip_ki != 0.0 {
+            let ss = sat_sign(self.trim.delta_r + r0, self.delta_r_max);
+            let lim = self.delta_r_max / g.sideslip_ki.abs();
+            g.sideslip_ki
+                * self
+                    .beta_int
+                    .update(-m.beta, dt, lim, ss, g.sideslip_ki.signum())
+        } else {
+            0.0
+        };
+        let (u_a, c_a, c_r) = deflect(roll_i, beta_i);
+        let delta_r = sat(self.trim.delta_r + c_r, self.delta_r_max);
+        let delta_a = match &comp {
+            // The aileron cancels the cross moment of the rudder actually commanded.
+            Some(mc) => sat(
+                self.trim.delta_a + mc.aileron_for(u_a, delta_r - self.trim.delta_r, m),
+                self.delta_a_max,
+            ),
+            None => sat(self.trim.delta_a + c_a, self.delta_a_max),
+        };
 
         let lon = self.lon.update(
             g,
@@ -412,5 +428,54 @@ impl Autopilot {
             psi_c,
             theta_c: lon.theta_c,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn measured(phi: f64, beta: f64) -> Measured {
+        Measured {
+            phi,
+            theta: 0.05,
+            psi: 0.0,
+            p: 0.0,
+            q: 0.0,
+            r: 0.0,
+            va: 25.0,
+            beta,
+            chi: 0.0,
+            vg: 25.0,
+            h: 150.0,
+        }
+    }
+
+    /// The roll integrator's anti-windup must see the aileron as it is sent: with the
+    /// moment compensation the feed-forward of a large sideslip saturates the aileron while
+    /// the PD alone would not, and the integrator must then stop growing in that direction.
+    #[test]
+    fn roll_anti_windup_sees_the_compensated_aileron() {
+        let dynm = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
+        let cfg = AutopilotConfig {
+            moment_compensation: true,
+            ..AutopilotConfig::ratc()
+        };
+        let mut ap = Autopilot::design(&dynm, 25.0, &DesignSpec::default(), cfg).unwrap();
+        ap.gains.roll_ki = 0.5 * ap.gains.roll_kp;
+        let (trim_a, max_a) = (ap.trim.delta_a, ap.delta_a_max);
+        // beta 0.8 rad: the dihedral cancellation alone asks for more than the aileron
+        // limit; a bank error of -0.05 rad drives the integral the same way.
+        for _ in 0..2000 {
+            let out = ap.update(0.0, 150.0, 25.0, &measured(-0.05, 0.8), 0.01);
+            assert_eq!(out.inputs.delta_a.abs(), max_a);
+        }
+        // Sideslip gone, wings level: a wound-up integral would hold the aileron hard over.
+        let out = ap.update(0.0, 150.0, 25.0, &measured(0.0, 0.0), 0.01);
+        assert!(
+            (out.inputs.delta_a - trim_a).abs() < 0.02,
+            "aileron {} against trim {trim_a}",
+            out.inputs.delta_a
+        );
     }
 }
