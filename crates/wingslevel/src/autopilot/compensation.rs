@@ -128,14 +128,25 @@ impl MomentCompensation {
         1.0 - kappa * self.roll_dr * self.yaw_da
     }
 
+    /// `b / (2 Va)` of the rate terms (0 below 1 m/s).
+    #[inline]
+    fn rate_factor(&self, m: &Measured) -> f64 {
+        if m.va > 1.0 { self.half_b / m.va } else { 0.0 }
+    }
+
+    /// Aileron feed-forward of the sideslip and yaw-rate rolling moments, rad.
+    #[inline]
+    fn roll_feedforward(&self, m: &Measured) -> f64 {
+        -(self.roll_beta * m.beta + self.roll_r * self.rate_factor(m) * m.r)
+    }
+
     /// Cancel the modelled disturbance moments: `u_a`, `u_r` are the roll and rudder loop
     /// outputs about trim (rad), `kappa` the rudder share; sideslip, rates and airspeed
     /// come from `m`.
     #[inline]
     pub fn apply(&self, u_a: f64, u_r: f64, kappa: f64, m: &Measured) -> Compensated {
-        let k = if m.va > 1.0 { self.half_b / m.va } else { 0.0 };
-        let f_a = -(self.roll_beta * m.beta + self.roll_r * k * m.r);
-        let f_r = -kappa * (self.yaw_beta * m.beta + self.yaw_p * k * m.p);
+        let f_a = self.roll_feedforward(m);
+        let f_r = -kappa * (self.yaw_beta * m.beta + self.yaw_p * self.rate_factor(m) * m.p);
         // delta_a = u_a + f_a - roll_dr delta_r, delta_r = u_r + f_r - kappa yaw_da delta_a
         let delta_a = (u_a + f_a - self.roll_dr * (u_r + f_r)) / self.determinant(kappa);
         let delta_r = u_r + f_r - kappa * self.yaw_da * delta_a;
@@ -146,8 +157,7 @@ impl MomentCompensation {
     /// known (`rudder`, e.g. after its saturation): the first line of the pair alone.
     #[inline]
     pub fn aileron_for(&self, u_a: f64, rudder: f64, m: &Measured) -> f64 {
-        let k = if m.va > 1.0 { self.half_b / m.va } else { 0.0 };
-        u_a - (self.roll_beta * m.beta + self.roll_r * k * m.r) - self.roll_dr * rudder
+        u_a + self.roll_feedforward(m) - self.roll_dr * rudder
     }
 }
 
