@@ -24,9 +24,17 @@ pub enum RunEnd {
 /// with an error instead of aborting the process.
 pub const MAX_HISTORY_BYTES: usize = 1 << 36;
 
-/// Samples reserved when a run starts: the history then grows with the samples actually
-/// kept (a plan that ends after 95 s costs 95 s of history, whatever the duration asked).
-const INITIAL_SAMPLES: usize = 1 << 14;
+/// Largest history reserved when a run starts, 64 MiB (about 220,000 samples, 37 minutes
+/// at 100 Hz): a run that needs no more gets its whole history at once, with no growth
+/// and no copy; a longer one starts there and grows with the samples actually kept. A
+/// reservation is address space: its pages take memory only once samples are written,
+/// so a plan that ends after 95 s costs 95 s of history, whatever the duration asked.
+const INITIAL_HISTORY_BYTES: usize = 1 << 26;
+
+/// The samples to reserve for a run that may keep `samples`.
+fn initial_samples(samples: usize) -> usize {
+    samples.min(INITIAL_HISTORY_BYTES / SAMPLE_BYTES)
+}
 
 /// The bookkeeping of [`Simulator::run`] (steps left, recording, plan end, envelope,
 /// stop requests), shared with the lock-step runs of [`run_batch`] so both follow the
@@ -79,7 +87,7 @@ impl<'a> RunLoop<'a> {
             k: 0,
             record_every,
             stop_at_plan_end,
-            h: History::with_capacity(samples.min(INITIAL_SAMPLES)),
+            h: History::with_capacity(initial_samples(samples)),
             end: RunEnd::Duration,
             stop,
         })
@@ -101,11 +109,7 @@ impl<'a> RunLoop<'a> {
             k: 0,
             record_every,
             stop_at_plan_end,
-            h: History::with_capacity(
-                (steps / record_every)
-                    .saturating_add(2)
-                    .min(INITIAL_SAMPLES),
-            ),
+            h: History::with_capacity(initial_samples((steps / record_every).saturating_add(2))),
             end: RunEnd::Duration,
             stop,
         })
