@@ -6,6 +6,8 @@
 //! conversion lives in [`quat_of`] and [`set_quat`].
 
 use crate::error::{Error, Result};
+use crate::lane::Lane;
+use crate::math;
 use nalgebra::{Matrix3, SVector, UnitQuaternion, Vector3};
 
 /// The 13-value state vector.
@@ -140,13 +142,37 @@ pub fn quat_from_euler(phi: f64, theta: f64, psi: f64) -> [f64; 4] {
 }
 
 /// Euler 3-2-1 angles `(phi, theta, psi)` from a scalar-first quaternion.
+///
+/// The arc tangents and the arc sine are the crate's kernels ([`crate::math`], within 2
+/// ulp of libm), as in [`euler_from_quat_lanes`], so one state and a lane of several give
+/// the same bits.
+#[inline]
 pub fn euler_from_quat(e: [f64; 4]) -> (f64, f64, f64) {
+    euler_from_quat_lanes(e)
+}
+
+/// [`euler_from_quat`] lane by lane: `e[k]` holds quaternion entry `k` of each lane.
+#[inline(always)]
+pub fn euler_from_quat_lanes<L: Lane>(e: [L; 4]) -> (L, L, L) {
     let n = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3]).sqrt();
     let (e0, e1, e2, e3) = (e[0] / n, e[1] / n, e[2] / n, e[3] / n);
-    let phi = (2.0 * (e0 * e1 + e2 * e3)).atan2(e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2);
-    let theta = (2.0 * (e0 * e2 - e1 * e3)).clamp(-1.0, 1.0).asin();
-    let psi = (2.0 * (e0 * e3 + e1 * e2)).atan2(e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3);
+    let phi = math::atan2(
+        (e0 * e1 + e2 * e3) * 2.0,
+        e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2,
+    );
+    let theta = math::asin(((e0 * e2 - e1 * e3) * 2.0).clamp(-1.0, 1.0));
+    let psi = math::atan2(
+        (e0 * e3 + e1 * e2) * 2.0,
+        e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3,
+    );
     (phi, theta, psi)
+}
+
+/// Course over ground `atan2(v_e, v_n)` of the NED velocity `(v_n, v_e)`, with the
+/// crate's arc tangent kernel ([`crate::math::atan2`]).
+#[inline(always)]
+pub fn course_of<L: Lane>(v_n: L, v_e: L) -> L {
+    math::atan2(v_e, v_n)
 }
 
 /// Euler angles of a state.

@@ -254,10 +254,15 @@ const LAT_GAIN: f64 = 1.224_744_871_391_589;
 /// to double precision); also avoids `0 * inf` for absurd steps.
 const H_FORGET: f64 = 50.0;
 
-/// `e^{-h}` for `h >= 0`, and exactly 0 from [`H_FORGET`] on: the decay of every filter.
+/// `e^{-h}` for `h >= 0`, and exactly 0 from [`H_FORGET`] on: the decay of every filter
+/// (the crate's exp kernel, [`crate::math::exp`], within 1 ulp of libm).
 #[inline]
 fn decay(h: f64) -> f64 {
-    if h >= H_FORGET { 0.0 } else { (-h).exp() }
+    if h >= H_FORGET {
+        0.0
+    } else {
+        crate::math::exp(-h)
+    }
 }
 
 /// Exact discretisation of the time-normalised first-order filter over `h = a dt >= 0`:
@@ -491,13 +496,21 @@ impl DrydenGusts {
         } else {
             decay(hu)
         };
-        let lv = cholesky2(second_order_q(hv));
+        let qv = second_order_q(hv);
+        let lv = cholesky2(qv);
         let (ew, lw) = if hw.to_bits() == hv.to_bits() {
             (ev, lv)
         } else {
             (decay(hw), cholesky2(second_order_q(hw)))
         };
-        step_longitudinal_e(&mut self.x_u, hu, eu, normal(ru));
+        // The u filter's noise variance 1 - e^{-2h} is the first entry of the second-order
+        // covariance at the same h (2 int_0^h e^{-2s} ds), already summed when h_u = h_v.
+        let qu = if hu.to_bits() == hv.to_bits() {
+            Some(qv[0])
+        } else {
+            None
+        };
+        step_longitudinal_e(&mut self.x_u, hu, eu, qu, normal(ru));
         step_lateral_e(&mut self.x_v, hv, ev, lv, normal(rv), normal(rv));
         step_lateral_e(&mut self.x_w, hw, ew, lw, normal(rw), normal(rw));
         self.gust_body()
@@ -507,16 +520,20 @@ impl DrydenGusts {
 /// One exact step of the time-normalised first-order (u) filter over `h = a dt`.
 #[cfg(test)]
 fn step_longitudinal(x: &mut f64, h: f64, n: f64) {
-    step_longitudinal_e(x, h, decay(h), n);
+    step_longitudinal_e(x, h, decay(h), None, n);
 }
 
-/// [`step_longitudinal`] with `e = decay(h)` given.
+/// [`step_longitudinal`] with `e = decay(h)` given, and the noise variance
+/// `q = 1 - e^{-2h}` if known (`second_order_q(h)[0]`; `None`: from [`first_order_e`]).
 #[inline]
-fn step_longitudinal_e(x: &mut f64, h: f64, e: f64, n: f64) {
+fn step_longitudinal_e(x: &mut f64, h: f64, e: f64, q: Option<f64>, n: f64) {
     if h.is_nan() || h <= 0.0 {
         return;
     }
-    let (phi, q) = first_order_e(h, e);
+    let (phi, q) = match q {
+        Some(q) if h < H_FORGET => (e, q),
+        _ => first_order_e(h, e),
+    };
     *x = phi * *x + q.sqrt() * n;
 }
 

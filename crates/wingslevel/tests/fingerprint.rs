@@ -23,8 +23,13 @@ use flights::{Fnv1a64, cases, hash_history};
 ///   it, no initial sideslip; branch hardcore), which changes every flight in steady wind;
 /// - 0xeff4_19e0_5a3a_5742: exp, atan2 and asin of the dynamics step computed by the
 ///   polynomial kernels of `wingslevel::math` (within 1-2 ulp of libm; branch lanes), the
-///   same in the scalar and batched paths.
-const EXPECTED_TOTAL: u64 = 0xeff4_19e0_5a3a_5742;
+///   same in the scalar and batched paths;
+/// - 0xd4a7_cd01_b449_7707: the closed loop's own per-step libm calls replaced by the same
+///   kernels (Euler angles and course of the state, the orbit and line followers' arc
+///   tangents, the gusts' decay `e^{-h}`; the u-gust noise variance taken from the
+///   second-order series when `h_u = h_v`; the orbit distance `sqrt(dn^2 + de^2)` instead of
+///   `hypot`): trajectories move by at most 1.5e-12 m over 150 s flights.
+const EXPECTED_TOTAL: u64 = 0xd4a7_cd01_b449_7707;
 
 #[test]
 fn fnv1a_matches_the_published_test_vectors() {

@@ -185,7 +185,7 @@ impl Measured {
             r: x[state::R],
             va: air.va,
             beta: air.beta,
-            chi: v.y.atan2(v.x),
+            chi: state::course_of(v.x, v.y),
             vg: (v.x * v.x + v.y * v.y).sqrt(),
             h: -x[state::PD],
         }

@@ -4,7 +4,7 @@
 //! lateral error. Each method is bit-identical to the uncached function it names.
 
 use super::line::LineFrame;
-use super::orbit::orbit_course_command_d;
+use super::orbit::{centre_distance, orbit_course_command_d};
 use super::{Follower, Path, PathCommand};
 use nalgebra::Vector3;
 
@@ -65,7 +65,7 @@ impl FollowerCache {
             } => {
                 let d = match self.orbit_distance {
                     Some((i, d)) if i == cmd.index => d,
-                    _ => (pos.x - center.x).hypot(pos.y - center.y),
+                    _ => centre_distance(&center, pos),
                 };
                 orbit_course_command_d(&center, radius, lambda, pos, d, chi, follower.k_orbit)
             }
@@ -90,7 +90,7 @@ impl FollowerCache {
                 radius,
                 lambda,
             } => {
-                let d = (pos.x - center.x).hypot(pos.y - center.y);
+                let d = centre_distance(&center, pos);
                 if keep_orbit_distance {
                     self.orbit_distance = Some((cmd.index, d));
                 }

@@ -53,7 +53,7 @@ impl LineFrame {
     ) -> f64 {
         let chi_q = chi + crate::state::wrap_pi(self.chi_q - chi);
         let (_, e_py) = self.errors(origin, pos);
-        chi_q - chi_inf * FRAC_2_PI * (k_path * e_py).atan()
+        chi_q - chi_inf * FRAC_2_PI * crate::math::atan(k_path * e_py)
     }
 }
 

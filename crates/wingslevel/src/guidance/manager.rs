@@ -476,7 +476,7 @@ impl PathManager {
                 let Path::Orbit { center, lambda, .. } = seg.path else {
                     return false;
                 };
-                let gamma = (pos.y - center.y).atan2(pos.x - center.x);
+                let gamma = crate::math::atan2(pos.y - center.y, pos.x - center.x);
                 if let Some(last) = self.last_gamma {
                     self.swept += lambda * wrap_pi(gamma - last);
                 }

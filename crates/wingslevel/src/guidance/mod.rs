@@ -108,7 +108,7 @@ pub fn course_dir(chi: f64) -> Vector3<f64> {
 /// Course (rad, in (-pi, pi]) of the horizontal part of `v`.
 #[inline]
 pub fn course_of(v: &Vector3<f64>) -> f64 {
-    v.y.atan2(v.x)
+    crate::state::course_of(v.x, v.y)
 }
 
 /// Right-positive lateral error of `pos` from `path` (m): `e_py` for a line,

@@ -1,5 +1,6 @@
 //! Orbit following (Beard & McLain ch. 10) and the orbit lateral error (eq:pathorbit1).
 
+use crate::math;
 use nalgebra::Vector3;
 use std::f64::consts::FRAC_PI_2;
 
@@ -9,13 +10,22 @@ use std::f64::consts::FRAC_PI_2;
 /// orbit the aircraft is to the left of its track and the error is negative.
 #[inline]
 pub fn orbit_error(center: &Vector3<f64>, radius: f64, lambda: f64, pos: &Vector3<f64>) -> f64 {
-    let d = (pos.x - center.x).hypot(pos.y - center.y);
-    lambda * (radius - d)
+    lambda * (radius - centre_distance(center, pos))
+}
+
+/// Horizontal distance from `center` to `pos`, `sqrt(dn^2 + de^2)`: without
+/// [`f64::hypot`]'s guard against overflow, which only distances beyond 1e150 m would need
+/// (a flight leaves the envelope long before).
+#[inline]
+pub(crate) fn centre_distance(center: &Vector3<f64>, pos: &Vector3<f64>) -> f64 {
+    let (dn, de) = (pos.x - center.x, pos.y - center.y);
+    (dn * dn + de * de).sqrt()
 }
 
 /// Course command of the orbit follower:
 /// `chi_c = gamma + lambda (pi/2 + atan(k_orbit (d - rho) / rho))`, with
-/// `gamma = atan2(p_e - c_e, p_n - c_n)` unwrapped to within pi of the current course `chi`.
+/// `gamma = atan2(p_e - c_e, p_n - c_n)` unwrapped to within pi of the current course `chi`
+/// (the arc tangents are the crate's kernels, [`crate::math`]).
 #[inline]
 pub fn orbit_course_command(
     center: &Vector3<f64>,
@@ -25,12 +35,12 @@ pub fn orbit_course_command(
     chi: f64,
     k_orbit: f64,
 ) -> f64 {
-    let d = (pos.x - center.x).hypot(pos.y - center.y);
+    let d = centre_distance(center, pos);
     orbit_course_command_d(center, radius, lambda, pos, d, chi, k_orbit)
 }
 
 /// [`orbit_course_command`] with the horizontal distance `d` from `pos` to the centre
-/// already known (`(pos.x - center.x).hypot(pos.y - center.y)`).
+/// already known ([`centre_distance`]).
 #[inline]
 pub(crate) fn orbit_course_command_d(
     center: &Vector3<f64>,
@@ -43,8 +53,8 @@ pub(crate) fn orbit_course_command_d(
 ) -> f64 {
     let dn = pos.x - center.x;
     let de = pos.y - center.y;
-    let gamma = chi + crate::state::wrap_pi(de.atan2(dn) - chi);
-    gamma + lambda * (FRAC_PI_2 + (k_orbit * (d - radius) / radius).atan())
+    let gamma = chi + crate::state::wrap_pi(math::atan2(de, dn) - chi);
+    gamma + lambda * (FRAC_PI_2 + math::atan(k_orbit * (d - radius) / radius))
 }
 
 #[cfg(test)]

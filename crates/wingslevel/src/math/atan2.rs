@@ -38,6 +38,12 @@ const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
 const PI_HI: f64 = std::f64::consts::PI;
 const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
 
+/// Arc tangent, lane by lane: [`atan2`]`(x, 1)` (the same bound).
+#[inline(always)]
+pub fn atan<L: Lane>(x: L) -> L {
+    atan2(x, L::splat(1.0))
+}
+
 /// Four-quadrant arc tangent of `y / x`, lane by lane (see the module docs).
 #[inline(always)]
 pub fn atan2<L: Lane>(y: L, x: L) -> L {

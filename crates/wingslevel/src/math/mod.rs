@@ -5,12 +5,14 @@
 //! |---|---|---|---|
 //! | [`exp`] | Cody-Waite + degree-10 polynomial + exponent bits | 1 ulp on [-708, 709] | outside, NaN |
 //! | [`atan2`] | octant reduction + degree-12 polynomial in `t^2` | 2 ulp | zeros, infinities, NaN |
+//! | [`atan`] | [`atan2`]`(x, 1)` | 2 ulp | as [`atan2`] |
 //! | [`asin`] | half-angle above 1/2 + degree-14 polynomial in `x^2` | 2 ulp on [-1, 1] | NaN, `\|x\| > 1` |
 //! | [`sin_cos`] | libm lane by lane | exact to libm | - |
 //!
 //! The `f64` path and the packed lanes run the same kernels (the same operations in the
 //! same order, no fused multiply-add), so one aircraft stepped alone and in a batch give
-//! the same bits. Fallback lanes are computed by libm, lane by lane, only when
+//! the same bits. The closed loop's own per-step calls use them too: the Euler angles and
+//! course of the state, the line and orbit followers' arc tangents, the gusts' decay. Fallback lanes are computed by libm, lane by lane, only when
 //! [`Lane::any`] lane needs it. The coefficients come from
 //! `crates/wingslevel/tools/math_coefficients.py` (Chebyshev interpolants, mpmath).
 //!
@@ -23,7 +25,7 @@ mod atan2;
 mod exp;
 
 pub use asin::asin;
-pub use atan2::atan2;
+pub use atan2::{atan, atan2};
 pub use exp::{EXP_MAX, EXP_MIN, exp};
 
 use crate::lane::Lane;

@@ -44,7 +44,7 @@ impl Kinematics {
             phi,
             theta,
             psi,
-            chi: v.y.atan2(v.x),
+            chi: state::course_of(v.x, v.y),
             vg: (v.x * v.x + v.y * v.y).sqrt(),
         }
     }
@@ -69,29 +69,33 @@ impl Kinematics {
 }
 
 /// [`Kinematics`] of four states (rotation `r` row-major, as [`rotation4`]), lane by lane:
-/// every lane performs exactly the operations of [`Kinematics::of`] in the same order, libm
-/// calls one per lane.
+/// the same kernels in the same order as [`Kinematics::of`], so each lane has the bits of
+/// that state alone.
 #[inline(always)]
 pub(super) fn kinematics4(x: &[F4; 13], r: &[[F4; 3]; 3]) -> [Kinematics; LANES] {
     use state::{E0, E1, E2, E3};
-    // `state::euler_from_quat`.
-    let n = (x[E0] * x[E0] + x[E1] * x[E1] + x[E2] * x[E2] + x[E3] * x[E3]).sqrt();
-    let (e0, e1, e2, e3) = (x[E0] / n, x[E1] / n, x[E2] / n, x[E3] / n);
-    let phi_y = 2.0 * (e0 * e1 + e2 * e3);
-    let phi_x = e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2;
-    let sin_theta = 2.0 * (e0 * e2 - e1 * e3);
-    let psi_y = 2.0 * (e0 * e3 + e1 * e2);
-    let psi_x = e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3;
+    let (phi, theta, psi) = state::euler_from_quat_lanes([x[E0], x[E1], x[E2], x[E3]]);
     // `r_bi * uvw`, course and ground speed.
     let v = mat_vec(r, &[x[state::U], x[state::V], x[state::W]]);
+    let chi = state::course_of(v[0], v[1]);
     let vg = (v[0] * v[0] + v[1] * v[1]).sqrt();
-    std::array::from_fn(|l| Kinematics {
-        phi: phi_y.0[l].atan2(phi_x.0[l]),
-        theta: sin_theta.0[l].clamp(-1.0, 1.0).asin(),
-        psi: psi_y.0[l].atan2(psi_x.0[l]),
-        chi: v[1].0[l].atan2(v[0].0[l]),
-        vg: vg.0[l],
-    })
+    let mut k = [Kinematics {
+        phi: 0.0,
+        theta: 0.0,
+        psi: 0.0,
+        chi: 0.0,
+        vg: 0.0,
+    }; LANES];
+    for (l, k) in k.iter_mut().enumerate() {
+        *k = Kinematics {
+            phi: phi.0[l],
+            theta: theta.0[l],
+            psi: psi.0[l],
+            chi: chi.0[l],
+            vg: vg.0[l],
+        };
+    }
+    k
 }
 
 /// What [`Simulator::end_step`] forms for the state at the step's end: its rotation body
