@@ -18,32 +18,19 @@ from collections import Counter
 from pathlib import Path
 
 import numpy as np
+from tlog_flight import active_waypoint, attitude_and_position, fly_polygon, latlon
 
 HOME = (-35.3629, 149.1654, 584.0)
 RACETRACK = [(0.0, 0.0), (390.0, 0.0), (390.0, 150.0), (0.0, 150.0)]  # seq 2..5
 AGL_M = 150.0
 RATE_DIV = 30  # record every 30th 0.01 s step: 3.33 Hz
-_R_EARTH = 6_378_137.0
-
-
-def latlon(n: float, e: float) -> tuple[float, float]:
-    """Flat-earth offset from HOME (spherical, equatorial radius)."""
-    lat = HOME[0] + math.degrees(n / _R_EARTH)
-    lon = HOME[1] + math.degrees(e / (_R_EARTH * math.cos(math.radians(HOME[0]))))
-    return lat, lon
 
 
 def write_mission_tlog(path: Path, seconds: float = 240.0, seed: int = 2) -> Counter:
     """Fly the racetrack and write the log; return the message counts written."""
-    import wingslevel as wl
     from pymavlink.dialects.v20 import ardupilotmega as mav2
 
-    plan = wl.plans.waypoints(RACETRACK, fillet_radius_m=70.0, altitude_m=AGL_M, repeat=True)
-    wind = wl.Wind((0.0, 3.0, 0.0), "light", seed=seed)
-    ac = wl.Aircraft.preset("aerosonde")
-    r = wl.Simulator(ac, wl.autopilots.aotc(), plan, wind).run(
-        seconds, until_plan_end=False, record_every=RATE_DIV
-    )
+    r = fly_polygon(RACETRACK, 70.0, AGL_M, seconds, seed, RATE_DIV)
     mav = mav2.MAVLink(None, srcSystem=1, srcComponent=1)
     rng = np.random.default_rng(seed)
     out: list[bytes] = []
@@ -57,7 +44,7 @@ def write_mission_tlog(path: Path, seconds: float = 240.0, seed: int = 2) -> Cou
     # the mission, as a GCS download gives it
     items = [(0, 16, 0, *HOME[:2], 0.0, 0.0), (1, 22, 3, *HOME[:2], 50.0, 0.0)]
     for k, (n, e) in enumerate(RACETRACK):
-        items.append((2 + k, 16, 3, *latlon(n, e), AGL_M, 0.0))
+        items.append((2 + k, 16, 3, *latlon(HOME, n, e), AGL_M, 0.0))
     items.append((6, 177, 3, 0.0, 0.0, 0.0, 2.0))  # DO_JUMP to 2
     for seq, cmd, frame, lat, lon, alt, p1 in items:
         add(boot0, mav.mission_item_encode(1, 1, seq, frame, cmd, 0, 1, p1, 0, 0, 0, lat, lon, alt))
@@ -69,41 +56,17 @@ def write_mission_tlog(path: Path, seconds: float = 240.0, seed: int = 2) -> Cou
         if tb - last_hb >= 1.0:
             add(tb, mav.heartbeat_encode(1, 3, 217, 10, 4, 3))  # fixed wing, ArduPilot, AUTO
             last_hb = tb
-        phi, theta, psi = (float(v) for v in r.euler[i])
-        p, q, rr = (float(v) for v in r.state[i, 10:13])
-        add(tb, mav.attitude_encode(ms, phi, theta, psi, p, q, rr))
-        n, e, d = (float(v) for v in r.state[i, :3])
-        lat, lon = latlon(n, e)
-        vn, ve = float(r.va[i] * math.cos(r.chi[i])), float(r.va[i] * math.sin(r.chi[i]))
-        add(
-            tb,
-            mav.global_position_int_encode(
-                ms, round(lat * 1e7), round(lon * 1e7), round((HOME[2] - d) * 1000),
-                round(-d * 1000), round(vn * 100), round(ve * 100), 0,
-                round((math.degrees(r.chi[i]) % 360) * 100),
-            ),
-        )  # fmt: skip
+        msgs, (n, e, d), (lat, lon) = attitude_and_position(mav, r, i, ms, HOME)
+        for msg in msgs:
+            add(tb, msg)
         de, da, _, dt_ = (float(v) for v in r.inputs[i])
         ail = 1500 + round(400 * da / throw)
         rud = 1500 + round(0.43 * (ail - 1500) + rng.normal(0, 1.0))
         raw = [ail, 1500 + round(400 * de / throw), 1100 + round(800 * dt_), rud] + [0] * 12
         add(tb, mav.servo_output_raw_encode(round(tb * 1e6) & 0xFFFFFFFF, 0, *raw))
-        # active waypoint: a line k = 2j flies to waypoint j+1; its fillet to j+2
-        seg = int(r.segment[i])
-        target = (seg // 2 + 1 + seg % 2) % 4
-        prev = (target - 1) % 4
-        (an, ae), (bn, be) = RACETRACK[prev], RACETRACK[target]
-        chi = math.atan2(be - ae, bn - an)
-        right = -(n - an) * math.sin(chi) + (e - ae) * math.cos(chi)
-        dist = math.hypot(bn - n, be - e)
+        target, nav = active_waypoint(mav, RACETRACK, int(r.segment[i]), n, e)
         add(tb, mav.mission_current_encode(2 + target))
-        add(
-            tb,
-            mav.nav_controller_output_encode(
-                0.0, 0.0, 0, round(math.degrees(chi)) % 360, min(round(dist), 65535),
-                0.0, 0.0, float(-right),
-            ),
-        )  # fmt: skip
+        add(tb, nav)
         add(tb, mav.terrain_report_encode(round(lat * 1e7), round(lon * 1e7), 0, 0.0, -d, 0, 0))
         add(
             tb,

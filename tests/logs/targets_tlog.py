@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from tlog_flight import active_waypoint, attitude_and_position, fly_polygon, latlon
 
 HOME = (-35.3632, 149.1652, 585.0)
 RECT = [(0.0, 0.0), (500.0, 0.0), (500.0, 300.0), (0.0, 300.0)]  # MISSION_CURRENT 3..6
@@ -57,14 +58,6 @@ for _ch, (_lo, _tr, _hi, _rev) in RC.items():
 RESENT = ("RLL2SRV_P", "RC1_REV", "WP_RADIUS")
 # (mode name, ArduPlane custom mode, start as a fraction of the flight)
 MODES = (("FBWA", 5, 0.0), ("MANUAL", 0, 0.3), ("AUTO", 10, 0.55))
-_R_EARTH = 6_378_137.0
-
-
-def latlon(n: float, e: float) -> tuple[float, float]:
-    """Flat-earth offset from HOME (spherical, equatorial radius)."""
-    lat = HOME[0] + math.degrees(n / _R_EARTH)
-    lon = HOME[1] + math.degrees(e / (_R_EARTH * math.cos(math.radians(HOME[0]))))
-    return lat, lon
 
 
 def pwm_of(x: float, ch: int) -> int:
@@ -76,15 +69,9 @@ def pwm_of(x: float, ch: int) -> int:
 
 def write_targets_tlog(path: Path, seconds: float = 420.0, seed: int = 4) -> dict[str, Any]:
     """Fly the rectangle and write the log; return what was written."""
-    import wingslevel as wl
     from pymavlink.dialects.v20 import ardupilotmega as mav2
 
-    plan = wl.plans.waypoints(RECT, fillet_radius_m=90.0, altitude_m=AGL_M, repeat=True)
-    wind = wl.Wind((0.0, 3.0, 0.0), "light", seed=seed)
-    ac = wl.Aircraft.preset("aerosonde")
-    r = wl.Simulator(ac, wl.autopilots.aotc(), plan, wind).run(
-        seconds, until_plan_end=False, record_every=50
-    )
+    r = fly_polygon(RECT, 90.0, AGL_M, seconds, seed, 50)
     mav = mav2.MAVLink(None, srcSystem=1, srcComponent=1)
     gcs = mav2.MAVLink(None, srcSystem=255, srcComponent=190)
     out: list[bytes] = []
@@ -120,20 +107,9 @@ def write_targets_tlog(path: Path, seconds: float = 420.0, seed: int = 4) -> dic
             first_beat.setdefault(mode, tb)
             add(tb, gcs.heartbeat_encode(6, 8, 0, 0, 0, 3), link=gcs)  # the GCS's own
             last_hb = tb
-        phi, theta, psi = (float(v) for v in r.euler[i])
-        p, q, rr = (float(v) for v in r.state[i, 10:13])
-        add(tb, mav.attitude_encode(ms, phi, theta, psi, p, q, rr))
-        n, e, d = (float(v) for v in r.state[i, :3])
-        lat, lon = latlon(n, e)
-        vn, ve = float(r.va[i] * math.cos(r.chi[i])), float(r.va[i] * math.sin(r.chi[i]))
-        add(
-            tb,
-            mav.global_position_int_encode(
-                ms, round(lat * 1e7), round(lon * 1e7), round((HOME[2] - d) * 1000),
-                round(-d * 1000), round(vn * 100), round(ve * 100), 0,
-                round((math.degrees(r.chi[i]) % 360) * 100),
-            ),
-        )  # fmt: skip
+        msgs, (n, e, d), _ = attitude_and_position(mav, r, i, ms, HOME)
+        for msg in msgs:
+            add(tb, msg)
         add(tb, mav.rangefinder_encode(-d, 0.0))
         if i % 2 == 0:  # servos at 1 Hz
             de, da, dr, dt_ = (float(v) for v in r.inputs[i])
@@ -143,14 +119,9 @@ def write_targets_tlog(path: Path, seconds: float = 420.0, seed: int = 4) -> dic
             surfaces["t"].append(tb)
             surfaces["aileron"].append(da)
             surfaces["servo1"].append(raw[0])
-        seg = int(r.segment[i])
-        target = (seg // 2 + 1 + seg % 2) % 4
-        prev = (target - 1) % 4
-        (an, ae), (bn, be) = RECT[prev], RECT[target]
-        chi = math.atan2(be - ae, bn - an)
-        right = -(n - an) * math.sin(chi) + (e - ae) * math.cos(chi)
+        target, nav = active_waypoint(mav, RECT, int(r.segment[i]), n, e)
         add(tb, mav.mission_current_encode(3 + target))
-        tl = latlon(bn, be) if mode == "AUTO" else (0.0, 0.0)
+        tl = latlon(HOME, *RECT[target]) if mode == "AUTO" else (0.0, 0.0)
         add(
             tb,
             mav.position_target_global_int_encode(
@@ -158,14 +129,7 @@ def write_targets_tlog(path: Path, seconds: float = 420.0, seed: int = 4) -> dic
                 AGL_M + HOME[2], 0, 0, 0, 0, 0, 0, 0, 0,
             ),
         )  # fmt: skip
-        dist = math.hypot(bn - n, be - e)
-        add(
-            tb,
-            mav.nav_controller_output_encode(
-                0.0, 0.0, 0, round(math.degrees(chi)) % 360, min(round(dist), 65535),
-                0.0, 0.0, float(-right),
-            ),
-        )  # fmt: skip
+        add(tb, nav)
     Path(path).write_bytes(b"".join(out))
     return {
         "counts": dict(counts),
@@ -173,7 +137,7 @@ def write_targets_tlog(path: Path, seconds: float = 420.0, seed: int = 4) -> dic
         "mode_starts": dict(zip([m for m, _, _ in MODES], starts, strict=True)),
         "first_beat": first_beat,  # the first HEARTBEAT sent in each mode
         "end_s": BOOT0 + span,
-        "waypoints": {3 + k: latlon(n, e) for k, (n, e) in enumerate(RECT)},
+        "waypoints": {3 + k: latlon(HOME, n, e) for k, (n, e) in enumerate(RECT)},
         "surfaces": {k: np.asarray(v) for k, v in surfaces.items()},
         "agl_max": float(-r.state[:, 2].min()),
     }
