@@ -99,22 +99,13 @@ def main() -> None:
     cases: dict[str, tuple[Callable[[], object], float]] = {
         # name: (call, aircraft- or env-steps per call)
         "open-loop step_batch 4096 (baseline)": (open_loop, open_reps * N),
-        "run_batch 4096 gusty ideal, record_every=10": (
-            lambda: wl.run_batch(fleets["ideal"], BATCH_S, False, 10),
-            N * 100,
-        ),
-        "run_batch 4096 gusty ideal, record_every=100": (
-            lambda: wl.run_batch(fleets["ideal"], BATCH_S, False, 100),
-            N * 100,
-        ),
-        "run_batch 4096 gusty vn200, record_every=100": (
-            lambda: wl.run_batch(fleets["vn200"], BATCH_S, False, 100),
-            N * 100,
-        ),
-        "run_batch 4096 gusty hobby, record_every=100": (
-            lambda: wl.run_batch(fleets["hobby"], BATCH_S, False, 100),
-            N * 100,
-        ),
+        **{
+            f"run_batch 4096 gusty {suite}, record_every={every}": (
+                lambda suite=suite, every=every: wl.run_batch(fleets[suite], BATCH_S, False, every),
+                N * 100,
+            )
+            for suite, every in [("ideal", 10), ("ideal", 100), ("vn200", 100), ("hobby", 100)]
+        },
         "vector env 4096, decimation 2 (env-steps)": (lambda: venv.step(actions), N),
         "10-minute flight, every step recorded": (fly, 60_000),
     }

@@ -32,6 +32,17 @@ def _wp(jid: int, n: float, e: float) -> dict:
     }
 
 
+def _write_plan(path: Path, items: list[dict]) -> Path:
+    """Write a QGroundControl ``.plan`` of ``items`` (home ``HOME``) to ``path``."""
+    doc = {
+        "fileType": "Plan",
+        "version": 1,
+        "mission": {"version": 2, "plannedHomePosition": list(HOME), "items": items},
+    }
+    path.write_text(json.dumps(doc))
+    return path
+
+
 def _circuit(tmp: Path, side: float = 1000.0) -> Path:
     items = [
         _wp(1, 0.0, 0.0),
@@ -48,14 +59,7 @@ def _circuit(tmp: Path, side: float = 1000.0) -> Path:
             "autoContinue": True,
         },
     ]
-    doc = {
-        "fileType": "Plan",
-        "version": 1,
-        "mission": {"version": 2, "plannedHomePosition": list(HOME), "items": items},
-    }
-    p = tmp / "circuit.plan"
-    p.write_text(json.dumps(doc))
-    return p
+    return _write_plan(tmp / "circuit.plan", items)
 
 
 @pytest.mark.parametrize(("duration", "wind"), [(600.0, 0.0), (3 * 3600.0, 5.0)])
@@ -103,14 +107,7 @@ def test_loiter_unlim_is_flown_until_the_duration(tmp_path: Path) -> None:
             "autoContinue": True,
         },
     ]
-    doc = {
-        "fileType": "Plan",
-        "version": 1,
-        "mission": {"version": 2, "plannedHomePosition": list(HOME), "items": items},
-    }
-    p = tmp_path / "loiter.plan"
-    p.write_text(json.dumps(doc))
-    m = ms.load(p, max_duration_s=300.0)
+    m = ms.load(_write_plan(tmp_path / "loiter.plan", items), max_duration_s=300.0)
     assert m.end == "loiter_unlim"
     r = wl.Simulator(wl.Aircraft.preset("aerosonde"), wl.autopilots.aotc(), m.plan).run(300.0)
     assert r.end == "duration" and r.t[-1] == pytest.approx(300.0, abs=0.02)
