@@ -10,75 +10,35 @@
 //!   per iteration by `sim::run_batch`, recording one sample per aircraft; throughput in
 //!   aircraft-steps per second.
 
+#[path = "../tests/support/simulators.rs"]
+#[allow(dead_code)] // the bench uses part of it
+mod simulators;
+
 use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
-use nalgebra::{Vector2, Vector3};
+use simulators::{DT, circle_fleet, circle_plan, light_gusts, sim};
 use std::time::Duration;
-use wingslevel::autopilot::{Autopilot, AutopilotConfig};
-use wingslevel::design::DesignSpec;
-use wingslevel::guidance::plans::{Circle, Direction};
-use wingslevel::guidance::{Follower, PathManager};
+use wingslevel::autopilot::AutopilotConfig;
 use wingslevel::sim::{Simulator, run_batch};
-use wingslevel::state;
-use wingslevel::wind::{GustIntensity, WindModel};
-use wingslevel::{AircraftParams, Dynamics};
+use wingslevel::wind::WindModel;
 
-const DT: f64 = 0.01;
 const BATCH_FLIGHT_S: f64 = 1.0;
 
-fn gusty(seed: u64) -> WindModel {
-    WindModel::from_table(
-        Vector3::new(0.0, 3.0, 0.0),
-        GustIntensity::Light,
-        150.0,
-        seed,
-    )
-    .unwrap()
-}
-
-fn circle_sim(center: (f64, f64), wind: WindModel, seed: u64) -> Simulator {
-    let d = Dynamics::new(AircraftParams::aerosonde(), DT).unwrap();
-    let ap = Autopilot::design(&d, 25.0, &DesignSpec::default(), AutopilotConfig::ratc()).unwrap();
-    let plan = Circle {
-        center: Vector2::new(center.0, center.1),
-        radius_m: 300.0,
-        direction: Direction::Clockwise,
-        turns: None,
-        altitude_m: 150.0,
-        airspeed_mps: 25.0,
-    }
-    .plan()
-    .unwrap();
-    let m = PathManager::new(&plan).unwrap();
-    Simulator::new(d, ap, m, Follower::default(), wind, seed).unwrap()
-}
-
-/// `n` distinct aircraft: clones of one designed simulator, each moved to its own circle
-/// start (offset north) with its own gust seed and a small sideslip.
-fn fleet(n: usize) -> Vec<Simulator> {
-    let proto = circle_sim((0.0, 0.0), gusty(0), 0);
-    (0..n)
-        .map(|i| {
-            let mut s = proto.clone();
-            let mut x = *proto.state();
-            x[state::PN] += (i % 7) as f64; // the plan's circle stays put: a slight offset
-            x[state::V] = 0.1 * ((i % 17) as f64 - 8.0);
-            s.reset(i as u64, Some(x)).unwrap();
-            s
-        })
-        .collect()
+/// RATC on the endless 300 m circle in `wind`, gust seed `seed`.
+fn circle_sim(wind: WindModel, seed: u64) -> Simulator {
+    sim(AutopilotConfig::ratc(), &circle_plan(None), wind, seed)
 }
 
 fn bench_single(c: &mut Criterion) {
     let mut g = c.benchmark_group("closed_loop");
     g.throughput(Throughput::Elements(1));
-    let mut calm = circle_sim((0.0, 0.0), WindModel::calm(), 0);
+    let mut calm = circle_sim(WindModel::calm(), 0);
     g.bench_function("step/calm", |b| b.iter(|| calm.step().unwrap()));
-    let mut windy = circle_sim((0.0, 0.0), gusty(7), 7);
+    let mut windy = circle_sim(light_gusts(7), 7);
     g.bench_function("step/gusty", |b| b.iter(|| windy.step().unwrap()));
 
-    let mut flight = circle_sim((0.0, 0.0), WindModel::calm(), 0);
+    let mut flight = circle_sim(WindModel::calm(), 0);
     g.throughput(Throughput::Elements((600.0 / DT) as u64));
     g.sampling_mode(SamplingMode::Flat);
     g.sample_size(10);
@@ -98,7 +58,7 @@ fn bench_batch(c: &mut Criterion) {
     let mut g = c.benchmark_group("closed_loop_batch");
     g.sampling_mode(SamplingMode::Flat);
     for n in [1usize, 16, 256, 4096, 65536] {
-        let mut sims = fleet(n);
+        let mut sims = circle_fleet(n);
         g.throughput(Throughput::Elements((n * steps) as u64));
         g.sample_size(if n >= 4096 { 10 } else { 20 });
         g.bench_with_input(BenchmarkId::new("run_batch", n), &n, |b, _| {

@@ -1,19 +1,19 @@
 //! Fingerprint of closed-loop histories (the FNV-1a hash of every recorded bit) of the
 //! flights `tests/fingerprint.rs` asserts (the same set, from
-//! `tests/support/fingerprint_flights.rs`; `TOTAL` is its `EXPECTED_TOTAL`), plus a timing
+//! `tests/support/fingerprint_flights.rs` and `simulators.rs`; `TOTAL` is its `EXPECTED_TOTAL`), plus a timing
 //! of a 10-minute flight. Used to check that optimisations change no bit, and as a small
 //! binary to profile (`valgrind --tool=callgrind`).
 //!
 //! `cargo run --release -p wingslevel --example closed_loop_fingerprint [seconds [profile | profile-gusty]]`
 
-#[path = "../tests/support/fingerprint_flights.rs"]
+#[path = "../tests/support/mod.rs"]
 mod flights;
 
-use flights::{Fnv1a64, cases, circle_plan, hash_history, sim};
-use nalgebra::Vector3;
+use flights::fingerprint_flights::{Fnv1a64, cases, hash_history};
+use flights::simulators::{circle_plan, light_gusts, sim};
 use std::time::Instant;
 use wingslevel::autopilot::AutopilotConfig;
-use wingslevel::wind::{GustIntensity, WindModel};
+use wingslevel::wind::WindModel;
 
 fn main() {
     let secs: f64 = std::env::args()
@@ -26,8 +26,7 @@ fn main() {
         let wind = if mode == "profile" {
             WindModel::calm()
         } else {
-            WindModel::from_table(Vector3::new(0.0, 3.0, 0.0), GustIntensity::Light, 150.0, 1)
-                .unwrap()
+            light_gusts(1)
         };
         let mut s = sim(AutopilotConfig::ratc(), &circle_plan(None), wind, 0);
         let (h, _) = s.run(secs, true, 1).unwrap();

@@ -7,21 +7,22 @@
 //! (`(0, 3, 0)` NED) plus light Dryden gusts (seed [`SEED`]). Every assertion message
 //! carries the measured figures; run with `--nocapture` to see them all printed.
 
+mod support;
+
 use nalgebra::{Vector2, Vector3};
 use std::f64::consts::PI;
 use std::sync::OnceLock;
+use support::simulators::{DT, VA, designed_sim, light_gusts};
 use wingslevel::autopilot::{Autopilot, AutopilotConfig, Gains, Measured, SlewConfig};
 use wingslevel::design::DesignSpec;
 use wingslevel::guidance::plans::{self, Circle, FigureEight, Rectangle};
-use wingslevel::guidance::{Follower, PathManager, Plan, WaypointMode};
+use wingslevel::guidance::{Plan, WaypointMode};
 use wingslevel::image::{self, Camera, Convention};
 use wingslevel::sim::{History, RunEnd, Simulator, run_batch};
 use wingslevel::state::{self, State};
-use wingslevel::wind::{GustIntensity, WindModel};
+use wingslevel::wind::WindModel;
 use wingslevel::{AircraftParams, Dynamics, trim};
 
-const DT: f64 = 0.01;
-const VA: f64 = 25.0;
 const SEED: u64 = 7;
 /// Longest plan flight allowed (s); the plans take 75-160 s.
 const MAX_FLIGHT_S: f64 = 400.0;
@@ -31,40 +32,6 @@ const TUBE_RATC_M: f64 = 80.0;
 const TUBE_AFTER_S: f64 = 5.0;
 /// Image-error AGL of the comparisons (m).
 const AGL_IMG: f64 = 450.0;
-
-fn dynamics(dt: f64) -> Dynamics {
-    Dynamics::new(AircraftParams::aerosonde(), dt).unwrap()
-}
-
-fn windy(seed: u64) -> WindModel {
-    WindModel::from_table(
-        Vector3::new(0.0, 3.0, 0.0),
-        GustIntensity::Light,
-        150.0,
-        seed,
-    )
-    .unwrap()
-}
-
-fn simulator(
-    spec: &DesignSpec,
-    cfg: AutopilotConfig,
-    plan: &Plan,
-    wind: WindModel,
-    seed: u64,
-) -> Simulator {
-    let dynm = dynamics(DT);
-    let ap = Autopilot::design(&dynm, VA, spec, cfg).unwrap();
-    Simulator::new(
-        dynm,
-        ap,
-        PathManager::new(plan).unwrap(),
-        Follower::default(),
-        wind,
-        seed,
-    )
-    .unwrap()
-}
 
 /// Population mean, std, RMS.
 fn stats(v: &[f64]) -> (f64, f64, f64) {
@@ -180,11 +147,11 @@ fn flights() -> &'static Vec<(Key, Summary)> {
             .iter()
             .map(|k| {
                 let wind = if k.windy {
-                    windy(SEED)
+                    light_gusts(SEED)
                 } else {
                     WindModel::calm()
                 };
-                simulator(
+                designed_sim(
                     &spec,
                     config_of(k.scheme),
                     &plan_by_name(k.plan),
@@ -772,14 +739,14 @@ fn slewing_at_least_halves_ratc_roll_spikes_at_switches() {
         ..AutopilotConfig::ratc()
     };
     let mut sims = vec![
-        simulator(
+        designed_sim(
             &spec,
             AutopilotConfig::ratc(),
             &plan,
             WindModel::calm(),
             SEED,
         ),
-        simulator(&spec, slewed, &plan, WindModel::calm(), SEED),
+        designed_sim(&spec, slewed, &plan, WindModel::calm(), SEED),
     ];
     let res: Vec<_> = run_batch(&mut sims, 200.0, true, 1)
         .into_iter()
@@ -826,7 +793,7 @@ fn slewing_at_least_halves_ratc_roll_spikes_at_switches() {
 #[test]
 fn footprint_cross_track_is_h_tan_phi() {
     let plan = FigureEight::default().plan().unwrap();
-    let mut sim = simulator(
+    let mut sim = designed_sim(
         &DesignSpec::default(),
         AutopilotConfig::aotc(),
         &plan,
@@ -945,7 +912,7 @@ fn single_and_batched_runs_are_bit_identical() {
                 (AutopilotConfig::blended(0.5).unwrap(), 3),
                 (AutopilotConfig::ratc(), 4),
             ])
-            .map(|(cfg, seed)| simulator(&spec, cfg, &plan, windy(seed), seed))
+            .map(|(cfg, seed)| designed_sim(&spec, cfg, &plan, light_gusts(seed), seed))
             .collect()
     };
     let single: Vec<History> = make()

@@ -12,10 +12,9 @@
 //! `EXPECTED_TOTAL` in the same commit and give the reason in the commit message. A change
 //! that is meant to keep every bit (refactors, optimisations) must leave it as it is.
 
-#[path = "support/fingerprint_flights.rs"]
-mod flights;
+mod support;
 
-use flights::{Fnv1a64, cases, hash_history};
+use support::fingerprint_flights::{Fnv1a64, cases, hash_history};
 
 /// The fingerprint of the flights below. History of deliberate changes:
 /// - 0xa59f_16ff_4910_1c13: introduced (branch hardpy, on main d1885ae);

@@ -1,43 +1,27 @@
 //! The stepping API of issue 14: `Simulator::run_steps` continues a flight bit for bit,
 //! and wind, gains, plan and autopilot can be changed between calls.
 
+mod support;
+
 use nalgebra::{Vector2, Vector3};
+use support::simulators::{self, DT, light_gusts};
 use wingslevel::autopilot::{Autopilot, AutopilotConfig};
 use wingslevel::design::DesignSpec;
+use wingslevel::guidance::PathManager;
 use wingslevel::guidance::plans::{Circle, Direction, Rectangle};
-use wingslevel::guidance::{Follower, PathManager};
 use wingslevel::sim::{History, Simulator};
-use wingslevel::wind::{GustIntensity, WindModel};
-use wingslevel::{AircraftParams, Dynamics, Inputs, trim};
+use wingslevel::wind::WindModel;
+use wingslevel::{Inputs, trim};
 
-const DT: f64 = 0.01;
-
-fn rectangle() -> PathManager {
-    let plan = Rectangle {
-        center: Vector2::new(0.0, 0.0),
-        length_m: 800.0,
-        width_m: 400.0,
-        heading_rad: 0.0,
-        direction: Direction::Clockwise,
-        fillet_radius_m: 120.0,
-        altitude_m: 150.0,
-        airspeed_mps: 25.0,
-        repeat: false,
-    }
-    .plan()
-    .unwrap();
-    PathManager::new(&plan).unwrap()
-}
-
+/// AOTC on the default rectangle (flown once), in [`light_gusts`] or calm air, seed 3.
 fn sim(gusts: bool) -> Simulator {
-    let d = Dynamics::new(AircraftParams::aerosonde(), DT).unwrap();
-    let ap = Autopilot::design(&d, 25.0, &DesignSpec::default(), AutopilotConfig::aotc()).unwrap();
     let wind = if gusts {
-        WindModel::from_table(Vector3::new(0.0, 3.0, 0.0), GustIntensity::Light, 150.0, 3).unwrap()
+        light_gusts(3)
     } else {
         WindModel::calm()
     };
-    Simulator::new(d, ap, rectangle(), Follower::default(), wind, 3).unwrap()
+    let plan = Rectangle::default().plan().unwrap();
+    simulators::sim(AutopilotConfig::aotc(), &plan, wind, 3)
 }
 
 fn bits(h: &History) -> Vec<u64> {
