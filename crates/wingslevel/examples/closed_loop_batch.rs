@@ -11,74 +11,22 @@
 //! thread (for callgrind: instructions per aircraft-step are the difference of two K
 //! over the difference of their N * 100 * K).
 
-use nalgebra::{Vector2, Vector3};
+#[path = "../tests/support/simulators.rs"]
+#[allow(dead_code)] // the example uses its fleet
+mod simulators;
+mod support;
+
 use rayon::prelude::*;
-use std::time::Instant;
-use wingslevel::autopilot::{Autopilot, AutopilotConfig};
-use wingslevel::design::DesignSpec;
-use wingslevel::guidance::plans::{Circle, Direction};
-use wingslevel::guidance::{Follower, PathManager};
-use wingslevel::sim::{Simulator, run_batch};
-use wingslevel::state;
-use wingslevel::wind::{GustIntensity, WindModel};
-use wingslevel::{AircraftParams, Dynamics};
-
-fn fleet(n: usize) -> Vec<Simulator> {
-    let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
-    let ap = Autopilot::design(&d, 25.0, &DesignSpec::default(), AutopilotConfig::ratc()).unwrap();
-    let plan = Circle {
-        center: Vector2::new(0.0, 0.0),
-        radius_m: 300.0,
-        direction: Direction::Clockwise,
-        turns: None,
-        altitude_m: 150.0,
-        airspeed_mps: 25.0,
-    }
-    .plan()
-    .unwrap();
-    let wind =
-        WindModel::from_table(Vector3::new(0.0, 3.0, 0.0), GustIntensity::Light, 150.0, 0).unwrap();
-    let proto = Simulator::new(
-        d,
-        ap,
-        PathManager::new(&plan).unwrap(),
-        Follower::default(),
-        wind,
-        0,
-    )
-    .unwrap();
-    (0..n)
-        .map(|i| {
-            let mut s = proto.clone();
-            let mut x = *proto.state();
-            x[state::PN] += (i % 7) as f64;
-            x[state::V] = 0.1 * ((i % 17) as f64 - 8.0);
-            s.reset(i as u64, Some(x)).unwrap();
-            s
-        })
-        .collect()
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
+use simulators::circle_fleet;
+use support::{count_arg, median, ns_per_step, pool, same_bits};
+use wingslevel::sim::run_batch;
 
 fn main() {
-    let n: usize = std::env::args()
-        .nth(1)
-        .map(|a| a.parse().unwrap())
-        .unwrap_or(1024);
+    let n = count_arg(1, 1024);
     if std::env::args().nth(2).as_deref() == Some("profile") {
-        let k: usize = std::env::args()
-            .nth(3)
-            .map(|a| a.parse().unwrap())
-            .unwrap_or(1);
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .unwrap();
-        let mut a = fleet(n);
+        let k = count_arg(3, 1);
+        let pool = pool(1);
+        let mut a = circle_fleet(n);
         pool.install(|| {
             for _ in 0..k {
                 let r = run_batch(&mut a, 1.0, false, 100);
@@ -88,40 +36,32 @@ fn main() {
         return;
     }
     for threads in [1usize, 2] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        let (mut a, mut b) = (fleet(n), fleet(n));
+        let pool = pool(threads);
+        let (mut a, mut b) = (circle_fleet(n), circle_fleet(n));
         let (mut ta, mut tb) = (Vec::new(), Vec::new());
         for _ in 0..11 {
             pool.install(|| {
-                let t0 = Instant::now();
-                let ra = run_batch(&mut a, 1.0, false, 100);
-                ta.push(t0.elapsed().as_secs_f64());
-                let t0 = Instant::now();
-                let rb: Vec<_> = b.par_iter_mut().map(|s| s.run(1.0, false, 100)).collect();
-                tb.push(t0.elapsed().as_secs_f64());
+                let (mut ra, mut rb) = (Vec::new(), Vec::new());
+                ta.push(ns_per_step(n * 100, || {
+                    ra = run_batch(&mut a, 1.0, false, 100);
+                }));
+                tb.push(ns_per_step(n * 100, || {
+                    rb = b.par_iter_mut().map(|s| s.run(1.0, false, 100)).collect();
+                }));
                 for (p, q) in ra.iter().zip(&rb) {
                     let (p, q) = (&p.as_ref().unwrap().0, &q.as_ref().unwrap().0);
                     assert!(
-                        p.state
-                            .iter()
-                            .zip(&q.state)
-                            .all(|(u, v)| u.to_bits() == v.to_bits()),
+                        same_bits(&p.state, &q.state),
                         "lock-step and single runs differ"
                     );
                 }
             });
         }
-        let steps = (n * 100) as f64;
         let (ma, mb) = (median(ta), median(tb));
         println!(
-            "N = {n}, {threads} thread(s): run_batch {:.0} ns/aircraft-step ({:.2} M/s), per-simulator loop {:.0} ns ({:.2} M/s), ratio {:.3}",
-            ma / steps * 1e9,
-            steps / ma / 1e6,
-            mb / steps * 1e9,
-            steps / mb / 1e6,
+            "N = {n}, {threads} thread(s): run_batch {ma:.0} ns/aircraft-step ({:.2} M/s), per-simulator loop {mb:.0} ns ({:.2} M/s), ratio {:.3}",
+            1e3 / ma,
+            1e3 / mb,
             ma / mb
         );
     }

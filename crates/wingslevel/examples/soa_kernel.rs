@@ -31,14 +31,16 @@
 //!
 //! `cargo run --release -p wingslevel --example soa_kernel [reps]`
 
+mod support;
+
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::hint::black_box;
-use std::time::Instant;
+use support::{count_arg, load_average, median, ns_per_step, pool, trimmed_aerosonde};
 use wingslevel::batch::{step_many, step_many_flat};
 use wingslevel::params::Propulsion;
 use wingslevel::state::{self, State};
-use wingslevel::{AircraftParams, Dynamics, Inputs};
+use wingslevel::{AircraftParams, Inputs, Trim};
 
 /// Aircraft per block (and per rayon task, as the library's `batch::CHUNK`).
 const BLOCK: usize = 256;
@@ -425,23 +427,15 @@ fn step_blocks(m: &Model, blocks: &mut [Block]) {
     blocks.par_iter_mut().for_each(|b| step_block_plain(m, b));
 }
 
-/// `n` aircraft near the 25 m/s trim, varied (sideslip, roll rate, aileron, throttle,
-/// wind), as library states and as kernel blocks.
-fn fleet(t: &wingslevel::Trim, n: usize) -> (Vec<State>, Vec<Inputs>, Vec<Vector3<f64>>) {
-    let mut xs = Vec::with_capacity(n);
-    let mut us = Vec::with_capacity(n);
-    let mut ws = Vec::with_capacity(n);
-    for i in 0..n {
+/// `n` aircraft of the examples' open-loop fleet, further varied (roll rate, aileron,
+/// north wind), as library states, inputs and winds.
+fn fleet(t: &Trim, n: usize) -> (Vec<State>, Vec<Inputs>, Vec<Vector3<f64>>) {
+    let (mut xs, mut us, mut ws) = support::open_loop_fleet(t, n);
+    for (i, ((x, u), w)) in xs.iter_mut().zip(&mut us).zip(&mut ws).enumerate() {
         let f = i as f64;
-        let mut x = t.state;
-        x[state::PN] = f;
-        x[state::V] = 0.1 * ((i % 17) as f64 - 8.0);
         x[state::P] = 0.05 * (0.11 * f).cos();
-        xs.push(x);
-        let mut u = t.inputs;
         u.delta_a += 0.01 * (0.7 * f).sin();
-        us.push(u);
-        ws.push(Vector3::new((0.3 * f).cos(), 3.0, 0.0));
+        *w = Vector3::new((0.3 * f).cos(), 3.0, 0.0);
     }
     (xs, us, ws)
 }
@@ -475,28 +469,16 @@ fn worst_difference(blocks: &[Block], xs: &[State]) -> f64 {
     worst
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn main() {
-    let runs: usize = std::env::args()
-        .nth(1)
-        .map(|a| a.parse().expect("runs: a count"))
-        .unwrap_or(15);
-    let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
+    let runs = count_arg(1, 15);
+    let (d, t) = trimmed_aerosonde();
     let model = Model::new(d.params(), d.dt());
-    let t = wingslevel::trim(&d, 25.0, 0.0, f64::INFINITY).unwrap();
 
     // Agreement with the library.
     {
         let (mut xs, us, ws) = fleet(&t, 4 * BLOCK);
         let mut blocks = to_blocks(&xs, &us, &ws);
-        let pool1 = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .unwrap();
+        let pool1 = pool(1);
         for k in 1..=100 {
             pool1.install(|| step_blocks(&model, &mut blocks));
             step_many(&d, &mut xs, &us, Some(&ws));
@@ -520,12 +502,7 @@ fn main() {
         assert!(worst < 1e-11);
     }
 
-    println!(
-        "load: {}",
-        std::fs::read_to_string("/proc/loadavg")
-            .unwrap_or_default()
-            .trim()
-    );
+    println!("load: {}", load_average());
     println!(
         "{:>7} {:>7} | {:>9} {:>9} {:>9} | {:>8} {:>8} {:>8} | {:>6} {:>6}",
         "threads",
@@ -540,10 +517,7 @@ fn main() {
         "flat/k"
     );
     for threads in [1usize, 2] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
+        let pool = pool(threads);
         for n in [4096usize, 65536] {
             let (xs, us, ws) = fleet(&t, n);
             let mut lib = xs.clone();
@@ -561,21 +535,21 @@ fn main() {
                     lib.copy_from_slice(&xs);
                     flat.copy_from_slice(&flat0);
                     blocks.clone_from_slice(&blocks0);
-                    let t0 = Instant::now();
-                    for _ in 0..reps {
-                        step_many(&d, &mut lib, &us, Some(&ws));
-                    }
-                    a.push(t0.elapsed().as_secs_f64() * 1e9 / (reps * n) as f64);
-                    let t0 = Instant::now();
-                    for _ in 0..reps {
-                        step_many_flat(&d, &mut flat, &flat_u, Some(&flat_w));
-                    }
-                    f.push(t0.elapsed().as_secs_f64() * 1e9 / (reps * n) as f64);
-                    let t0 = Instant::now();
-                    for _ in 0..reps {
-                        step_blocks(&model, &mut blocks);
-                    }
-                    k.push(t0.elapsed().as_secs_f64() * 1e9 / (reps * n) as f64);
+                    a.push(ns_per_step(reps * n, || {
+                        for _ in 0..reps {
+                            step_many(&d, &mut lib, &us, Some(&ws));
+                        }
+                    }));
+                    f.push(ns_per_step(reps * n, || {
+                        for _ in 0..reps {
+                            step_many_flat(&d, &mut flat, &flat_u, Some(&flat_w));
+                        }
+                    }));
+                    k.push(ns_per_step(reps * n, || {
+                        for _ in 0..reps {
+                            step_blocks(&model, &mut blocks);
+                        }
+                    }));
                 });
                 black_box((&lib, &flat, &blocks));
             }
@@ -598,18 +572,18 @@ fn main() {
     let (u1, w1) = (t.inputs.to_array(), [0.0, 3.0, 0.0]);
     for _ in 0..runs {
         let mut x = t.state;
-        let t0 = Instant::now();
-        for _ in 0..steps {
-            x = d.step(black_box(&x), black_box(&t.inputs), black_box(&w));
-        }
-        s_lib.push(t0.elapsed().as_secs_f64() * 1e9 / steps as f64);
+        s_lib.push(ns_per_step(steps, || {
+            for _ in 0..steps {
+                x = d.step(black_box(&x), black_box(&t.inputs), black_box(&w));
+            }
+        }));
         black_box(x);
         let mut x: [f64; 13] = std::array::from_fn(|c| t.state[c]);
-        let t0 = Instant::now();
-        for _ in 0..steps {
-            x = step(&model, black_box(&x), black_box(&u1), black_box(&w1));
-        }
-        s_ker.push(t0.elapsed().as_secs_f64() * 1e9 / steps as f64);
+        s_ker.push(ns_per_step(steps, || {
+            for _ in 0..steps {
+                x = step(&model, black_box(&x), black_box(&u1), black_box(&w1));
+            }
+        }));
         black_box(x);
     }
     let (sl, sk) = (median(s_lib), median(s_ker));
@@ -617,10 +591,5 @@ fn main() {
         "one step (1 thread, 100,000 chained): Dynamics::step {sl:.1} ns, kernel scalar step {sk:.1} ns, ratio {:.3}",
         sl / sk
     );
-    println!(
-        "load: {}",
-        std::fs::read_to_string("/proc/loadavg")
-            .unwrap_or_default()
-            .trim()
-    );
+    println!("load: {}", load_average());
 }

@@ -1,15 +1,14 @@
 //! Steps the trimmed Aerosonde N times (for instruction counts under callgrind).
+
+mod support;
+
 use std::hint::black_box;
-use wingslevel::{AircraftParams, Dynamics};
+use support::{count_arg, trimmed_aerosonde, west_wind};
 
 fn main() {
-    let n: usize = std::env::args()
-        .nth(1)
-        .map(|a| a.parse().unwrap())
-        .unwrap_or(10_000);
-    let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
-    let t = wingslevel::trim(&d, 25.0, 0.0, f64::INFINITY).unwrap();
-    let wind = nalgebra::Vector3::new(0.0, 3.0, 0.0);
+    let n = count_arg(1, 10_000);
+    let (d, t) = trimmed_aerosonde();
+    let wind = west_wind();
     let mut x = t.state;
     for _ in 0..n {
         x = d.step(black_box(&x), black_box(&t.inputs), black_box(&wind));
