@@ -18,7 +18,7 @@ use wingslevel::env::{
     EnvConfig, FAILURE_NAMES, Info, NOISE_DIM, OBS_DIM, OBS_NAMES, OPTION_NAMES, Outcome,
     ResetParams, SurveyEnv, TaskOptions, step_many,
 };
-use wingslevel::guidance::{Follower, PathManager};
+use wingslevel::guidance::Follower;
 use wingslevel::sim::Simulator;
 use wingslevel::wind::WindModel;
 
@@ -291,13 +291,7 @@ fn build(
         None => WindModel::calm(),
     };
     let steady = w.steady_ned;
-    let manager = PathManager::new(&plan.inner)?;
-    wingslevel::feasibility::check_turns(
-        &manager,
-        plan.inner.airspeed_mps,
-        autopilot.inner.config.phi_max,
-        aircraft.inner.air.g,
-    )?;
+    let manager = plan.feasible_manager(autopilot.inner.config.phi_max, aircraft.inner.air.g)?;
     let sim = Simulator::new(dynm, ap, manager, follower, w, 0)?;
     Ok(SurveyEnv::new(sim, follower, steady, cfg)?)
 }

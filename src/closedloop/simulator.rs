@@ -136,13 +136,8 @@ impl PySimulator {
             Some(w) => (w.inner.clone(), w.seed),
             None => (WindModel::calm(), 0),
         };
-        let manager = PathManager::new(&plan.inner)?;
-        wingslevel::feasibility::check_turns(
-            &manager,
-            plan.inner.airspeed_mps,
-            autopilot.inner.config.phi_max,
-            aircraft.inner.air.g,
-        )?;
+        let manager =
+            plan.feasible_manager(autopilot.inner.config.phi_max, aircraft.inner.air.g)?;
         let seed = seed.unwrap_or(wseed);
         let mut sim = Simulator::new(dynm, ap, manager, f, w, seed)?;
         if let Some(s) = sensors {
