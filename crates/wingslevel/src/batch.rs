@@ -224,6 +224,7 @@ fn step_rows_flat<L: Lane>(d: &Dynamics, xs: &mut [f64], us: &[f64], ws: Option<
 mod tests {
     use super::*;
     use crate::AircraftParams;
+    use crate::test_fixtures::thread_pool;
 
     /// `n` distinct aircraft near the 25 m/s trim, with their inputs and winds.
     fn fleet(d: &Dynamics, n: usize) -> (Vec<State>, Vec<Inputs>, Vec<Vector3<f64>>) {
@@ -258,13 +259,6 @@ mod tests {
             .collect()
     }
 
-    fn pool(threads: usize) -> rayon::ThreadPool {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-    }
-
     #[test]
     fn bit_identical_to_stepping_one_by_one_for_any_thread_count() {
         let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
@@ -275,7 +269,7 @@ mod tests {
                 let expect = one_by_one(&d, &xs, &us, winds);
                 for threads in [1, 2, 3] {
                     let mut got = xs.clone();
-                    pool(threads).install(|| step_many(&d, &mut got, &us, winds));
+                    thread_pool(threads).install(|| step_many(&d, &mut got, &us, winds));
                     // Exact equality of the bits, not a tolerance.
                     let same = got.iter().zip(&expect).all(|(a, b)| {
                         a.iter()
@@ -292,7 +286,7 @@ mod tests {
                     let uf: Vec<f64> = us.iter().flat_map(|u| u.to_array()).collect();
                     let wf: Vec<f64> = ws.iter().flat_map(|w| w.iter().copied()).collect();
                     let wf = winds.map(|_| wf.as_slice());
-                    pool(threads).install(|| step_many_flat(&d, &mut flat, &uf, wf));
+                    thread_pool(threads).install(|| step_many_flat(&d, &mut flat, &uf, wf));
                     let want: Vec<u64> = expect
                         .iter()
                         .flat_map(|x| x.iter().map(|v| v.to_bits()))

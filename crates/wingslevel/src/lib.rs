@@ -32,6 +32,8 @@ pub mod sensors;
 pub mod sim;
 pub mod state;
 pub mod stop;
+#[cfg(test)]
+pub(crate) mod test_fixtures;
 pub mod trim;
 pub mod wind;
 

@@ -2,46 +2,22 @@
 //! option errors.
 
 use super::*;
-use crate::autopilot::{Autopilot, AutopilotConfig};
-use crate::design::DesignSpec;
-use crate::dynamics::Dynamics;
+use crate::autopilot::AutopilotConfig;
 use crate::guidance::Follower;
-use crate::guidance::PathManager;
 use crate::guidance::plans::Rectangle;
 use crate::params::AircraftParams;
-use crate::sim::Simulator;
-use crate::wind::{GustIntensity, WindModel};
-use nalgebra::Vector2;
-use nalgebra::Vector3;
+use crate::test_fixtures::{designed_sim, light_gusts, thread_pool, west_wind};
 
 fn env(mode: ActionMode) -> SurveyEnv {
-    let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
-    let plan = Rectangle {
-        center: Vector2::zeros(),
-        length_m: 800.0,
-        width_m: 400.0,
-        heading_rad: 0.0,
-        direction: crate::guidance::Direction::Clockwise,
-        fillet_radius_m: 120.0,
-        altitude_m: 150.0,
-        airspeed_mps: 25.0,
-        repeat: false,
-    }
-    .plan()
-    .unwrap();
-    let ap = Autopilot::design(&d, 25.0, &DesignSpec::default(), AutopilotConfig::aotc()).unwrap();
-    let steady = Vector3::new(0.0, 3.0, 0.0);
-    let w = WindModel::from_table(steady, GustIntensity::Light, 150.0, 0).unwrap();
-    let f = Follower::default();
-    let m = PathManager::new(&plan).unwrap();
-    let sim = Simulator::new(d, ap, m, f, w, 0).unwrap();
+    let plan = Rectangle::default().plan().unwrap();
+    let sim = designed_sim(0.01, AutopilotConfig::aotc(), &plan, light_gusts(0), 0);
     let cfg = EnvConfig {
         action_mode: mode,
         tube_m: 20.0,
         max_episode_s: 1.0,
         ..EnvConfig::default()
     };
-    SurveyEnv::new(sim, f, steady, cfg).unwrap()
+    SurveyEnv::new(sim, Follower::default(), west_wind(), cfg).unwrap()
 }
 
 fn reset_params(i: usize) -> ResetParams {
@@ -80,10 +56,7 @@ fn step_many_is_bit_identical_to_one_by_one_for_any_thread_count() {
         }
         assert!(want.iter().flatten().any(|o| o.terminated || o.truncated));
         for threads in [1, 2, 3] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
+            let pool = thread_pool(threads);
             let mut envs: Vec<SurveyEnv> = (0..n).map(|_| base.clone()).collect();
             let mut out = vec![Outcome::default(); n];
             let mut done = vec![true; n];

@@ -1,13 +1,10 @@
 //! Estimator tests on closed-loop flights.
 
-use crate::autopilot::{Autopilot, AutopilotConfig};
-use crate::design::DesignSpec;
-use crate::dynamics::Dynamics;
-use crate::guidance::plans::{Circle, Direction};
-use crate::guidance::{Follower, PathManager};
-use crate::params::AircraftParams;
+use crate::autopilot::AutopilotConfig;
+use crate::guidance::plans::Circle;
 use crate::sensors::SensorSuite;
 use crate::sim::Simulator;
+use crate::test_fixtures::{designed_sim, west_wind};
 use crate::wind::WindModel;
 use nalgebra::{Vector2, Vector3};
 
@@ -17,34 +14,21 @@ pub(crate) fn circle_sim(
     wind: WindModel,
     seed: u64,
 ) -> Simulator {
-    let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
-    let ap = Autopilot::design(&d, 25.0, &DesignSpec::default(), cfg).unwrap();
     let plan = Circle {
-        center: Vector2::new(0.0, 0.0),
         radius_m: radius,
-        direction: Direction::Clockwise,
         turns: None,
-        altitude_m: 150.0,
-        airspeed_mps: 25.0,
+        ..Circle::default()
     }
     .plan()
     .unwrap();
-    Simulator::new(
-        d,
-        ap,
-        PathManager::new(&plan).unwrap(),
-        Follower::default(),
-        wind,
-        seed,
-    )
-    .unwrap()
+    designed_sim(0.01, cfg, &plan, wind, seed)
 }
 
 use crate::sim::History;
 use crate::state::wrap_pi;
 
 fn steady() -> WindModel {
-    WindModel::steady(Vector3::new(0.0, 3.0, 0.0)).unwrap()
+    WindModel::steady(west_wind()).unwrap()
 }
 
 fn est_bits(h: &History) -> Vec<u64> {
@@ -123,8 +107,6 @@ fn nees_is_inside_the_chi_square_band() {
 /// 2 above, the heading error below twice its prediction, all below 0.5 deg with vn200.
 #[test]
 fn level_flight_errors_match_the_predicted_deviation() {
-    let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
-    let ap = Autopilot::design(&d, 25.0, &DesignSpec::default(), AutopilotConfig::aotc()).unwrap();
     let plan = crate::guidance::plans::waypoints(
         &[Vector2::new(0.0, 0.0), Vector2::new(10_000.0, 0.0)],
         crate::guidance::plans::WaypointMode::Lines,
@@ -132,15 +114,7 @@ fn level_flight_errors_match_the_predicted_deviation() {
         25.0,
     )
     .unwrap();
-    let mut s = Simulator::new(
-        d,
-        ap,
-        PathManager::new(&plan).unwrap(),
-        Follower::default(),
-        steady(),
-        3,
-    )
-    .unwrap();
+    let mut s = designed_sim(0.01, AutopilotConfig::aotc(), &plan, steady(), 3);
     s.set_sensors(SensorSuite::preset("vn200").unwrap())
         .unwrap();
     let (mut e2, mut p2, n) = ([0.0; 3], [0.0; 3], 2000);
@@ -183,20 +157,12 @@ fn heading_is_unbiased_in_a_sustained_skid() {
     s.set_sensors(SensorSuite::preset("vn200").unwrap())
         .unwrap();
     let (h, _) = s.run(120.0, false, 10).unwrap();
-    let skip = 300;
-    let n = (h.len() - skip) as f64;
-    let (mut bias, mut rms, mut beta) = (0.0, 0.0, 0.0);
-    for i in skip..h.len() {
-        let e = wrap_pi(h.euler[3 * i + 2] - h.est.euler[3 * i + 2]);
-        bias += e / n;
-        rms += e * e / n;
-        beta += h.beta[i].abs() / n;
-    }
-    let (bias, rms, beta) = (
-        bias.to_degrees(),
-        rms.sqrt().to_degrees(),
-        beta.to_degrees(),
-    );
+    let SkidStats {
+        bias,
+        rms,
+        abs_beta: beta,
+        ..
+    } = skid_stats(&h);
     eprintln!(
         "skid: mean |beta| {beta:.1} deg, heading error mean {bias:.3} deg, rms {rms:.3} deg"
     );
@@ -216,20 +182,40 @@ fn skid_heading_error(kind: crate::estimator::EstimatorKind) -> (f64, f64, f64) 
     c.estimator = kind;
     s.set_sensors(SensorSuite::Real(c)).unwrap();
     let (h, _) = s.run(120.0, false, 10).unwrap();
+    let st = skid_stats(&h);
+    (st.bias, st.rms, st.beta)
+}
+
+/// Heading error (truth minus estimate) and sideslip of a flight after its first 300
+/// samples, deg.
+struct SkidStats {
+    /// Mean heading error.
+    bias: f64,
+    /// RMS heading error.
+    rms: f64,
+    /// Mean sideslip (signed).
+    beta: f64,
+    /// Mean |sideslip|.
+    abs_beta: f64,
+}
+
+fn skid_stats(h: &History) -> SkidStats {
     let skip = 300;
     let n = (h.len() - skip) as f64;
-    let (mut bias, mut rms, mut beta) = (0.0, 0.0, 0.0);
+    let (mut bias, mut rms, mut beta, mut abs_beta) = (0.0, 0.0, 0.0, 0.0);
     for i in skip..h.len() {
         let e = wrap_pi(h.euler[3 * i + 2] - h.est.euler[3 * i + 2]);
         bias += e / n;
         rms += e * e / n;
         beta += h.beta[i] / n;
+        abs_beta += h.beta[i].abs() / n;
     }
-    (
-        bias.to_degrees(),
-        rms.sqrt().to_degrees(),
-        beta.to_degrees(),
-    )
+    SkidStats {
+        bias: bias.to_degrees(),
+        rms: rms.sqrt().to_degrees(),
+        beta: beta.to_degrees(),
+        abs_beta: abs_beta.to_degrees(),
+    }
 }
 
 /// The chapter-8 baseline against the error-state filter in a sustained skid (RATC on a

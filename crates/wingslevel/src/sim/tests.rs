@@ -7,12 +7,10 @@ use super::run_loop::RunEnd;
 use super::simulator::Simulator;
 use super::start::start_state;
 use super::step::StepEnd;
-use crate::autopilot::Autopilot;
-use crate::dynamics::Dynamics;
-use crate::guidance::{Follower, PathManager};
 use crate::lane::{F4, LANES, V3};
 use crate::sensors::SensorSuite;
 use crate::state;
+use crate::test_fixtures::{designed_sim, history_bits, light_gusts, thread_pool};
 use crate::trim::trim;
 use crate::wind::WindModel;
 use nalgebra::Vector3;
@@ -20,64 +18,28 @@ use nalgebra::Vector3;
 mod single_and_batch {
     use super::*;
     use crate::autopilot::AutopilotConfig;
-    use crate::design::DesignSpec;
-    use crate::guidance::plans::{Circle, Direction};
-    use crate::params::AircraftParams;
+    use crate::guidance::plans::Circle;
     use crate::wind::GustIntensity;
-    use nalgebra::Vector2;
 
     fn sim(dt: f64, turns: f64, gusts: bool, seed: u64) -> Simulator {
         let wind = if gusts {
-            WindModel::from_table(
-                Vector3::new(0.0, 3.0, 0.0),
-                GustIntensity::Light,
-                150.0,
-                seed,
-            )
-            .unwrap()
+            light_gusts(seed)
         } else {
             WindModel::calm()
         };
         sim_in(dt, turns, wind, seed)
     }
 
+    /// RATC on a 200 m clockwise circle about the origin, `turns` times.
     fn sim_in(dt: f64, turns: f64, wind: WindModel, seed: u64) -> Simulator {
-        let d = Dynamics::new(AircraftParams::aerosonde(), dt).unwrap();
-        let ap =
-            Autopilot::design(&d, 25.0, &DesignSpec::default(), AutopilotConfig::ratc()).unwrap();
         let plan = Circle {
-            center: Vector2::new(0.0, 0.0),
             radius_m: 200.0,
-            direction: Direction::Clockwise,
             turns: Some(turns),
-            altitude_m: 150.0,
-            airspeed_mps: 25.0,
+            ..Circle::default()
         }
         .plan()
         .unwrap();
-        let m = PathManager::new(&plan).unwrap();
-        Simulator::new(d, ap, m, Follower::default(), wind, seed).unwrap()
-    }
-
-    fn bits(h: &History) -> Vec<u64> {
-        [
-            &h.t,
-            &h.state,
-            &h.inputs,
-            &h.euler,
-            &h.va,
-            &h.alpha,
-            &h.beta,
-            &h.chi,
-            &h.commands,
-            &h.lateral_error,
-            &h.wind_ned,
-        ]
-        .iter()
-        .flat_map(|c| c.iter().map(|v| v.to_bits()))
-        .chain(h.segment.iter().map(|&s| u64::from(s)))
-        .chain(h.kind.iter().map(|&k| u64::from(k)))
-        .collect()
+        designed_sim(dt, AutopilotConfig::ratc(), &plan, wind, seed)
     }
 
     /// In a steady crosswind the start is trimmed for the wind: no sideslip, the trim's
@@ -115,8 +77,8 @@ mod single_and_batch {
         c.append(a.clone());
         c.append(b.clone());
         assert_eq!(c.len(), a.len() + b.len());
-        let (ba, bb, bc) = (bits(&a), bits(&b), bits(&c));
-        // `bits` lists the columns one after another: compare column by column.
+        let (ba, bb, bc) = (history_bits(&a), history_bits(&b), history_bits(&c));
+        // `history_bits` lists the columns one after another: compare column by column.
         let widths = [1, 13, 4, 3, 1, 1, 1, 1, 6, 1, 3, 1, 1];
         let (mut ia, mut ib, mut ic) = (0, 0, 0);
         for w in widths {
@@ -236,16 +198,17 @@ mod single_and_batch {
             .map(|mut s| s.run(20.0, true, 2).unwrap())
             .collect();
         for threads in [1, 2] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
+            let pool = thread_pool(threads);
             let mut sims = make();
             let batch = pool.install(|| run_batch(&mut sims, 20.0, true, 2));
             for (i, (b, s)) in batch.iter().zip(&single).enumerate() {
                 let (hb, eb) = b.as_ref().unwrap();
                 assert_eq!(eb, &s.1, "run {i}");
-                assert_eq!(bits(hb), bits(&s.0), "run {i}, {threads} thread(s)");
+                assert_eq!(
+                    history_bits(hb),
+                    history_bits(&s.0),
+                    "run {i}, {threads} thread(s)"
+                );
             }
         }
     }
@@ -269,10 +232,7 @@ mod single_and_batch {
                 .map(|mut s| s.run(dur, stop, every))
                 .collect();
             for threads in [1, 2] {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .unwrap();
+                let pool = thread_pool(threads);
                 let mut sims = make();
                 let batch = pool.install(|| run_batch(&mut sims, dur, stop, every));
                 assert_eq!(batch.len(), single.len());
@@ -280,7 +240,11 @@ mod single_and_batch {
                     match (b, s) {
                         (Ok((hb, eb)), Ok((hs, es))) => {
                             assert_eq!(eb, es, "run {i}");
-                            assert_eq!(bits(hb), bits(hs), "run {i}, {threads} thread(s)");
+                            assert_eq!(
+                                history_bits(hb),
+                                history_bits(hs),
+                                "run {i}, {threads} thread(s)"
+                            );
                         }
                         (Err(_), Err(_)) => assert!(dur < 0.0),
                         _ => panic!("run {i}: batch and single runs disagree on failing"),
@@ -301,15 +265,9 @@ mod sensors {
     use super::*;
     use crate::actuators::{ActuatorConfig, Servo};
     use crate::autopilot::AutopilotConfig;
-    use crate::design::DesignSpec;
     use crate::guidance::plans::{Direction, Rectangle};
-    use crate::params::AircraftParams;
-    use crate::wind::GustIntensity;
 
     fn rect(seed: u64) -> Simulator {
-        let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
-        let ap =
-            Autopilot::design(&d, 25.0, &DesignSpec::default(), AutopilotConfig::ratc()).unwrap();
         let plan = Rectangle {
             repeat: true,
             direction: Direction::Clockwise,
@@ -317,42 +275,13 @@ mod sensors {
         }
         .plan()
         .unwrap();
-        let w = WindModel::from_table(
-            Vector3::new(0.0, 3.0, 0.0),
-            GustIntensity::Light,
-            150.0,
+        designed_sim(
+            0.01,
+            AutopilotConfig::ratc(),
+            &plan,
+            light_gusts(seed),
             seed,
         )
-        .unwrap();
-        Simulator::new(
-            d,
-            ap,
-            PathManager::new(&plan).unwrap(),
-            Follower::default(),
-            w,
-            seed,
-        )
-        .unwrap()
-    }
-
-    fn all_bits(h: &History) -> Vec<u64> {
-        [
-            &h.t,
-            &h.state,
-            &h.inputs,
-            &h.euler,
-            &h.va,
-            &h.alpha,
-            &h.beta,
-            &h.chi,
-            &h.commands,
-            &h.lateral_error,
-            &h.wind_ned,
-        ]
-        .iter()
-        .flat_map(|c| c.iter().map(|v| v.to_bits()))
-        .chain(h.segment.iter().map(|&s| u64::from(s)))
-        .collect()
     }
 
     /// The "ideal" sensors and ideal servos add nothing: bit-identical flights, single and
@@ -365,7 +294,7 @@ mod sensors {
             .unwrap();
         s.set_actuators(Some(ActuatorConfig::default())).unwrap();
         let ideal = s.run(60.0, false, 1).unwrap().0;
-        assert_eq!(all_bits(&plain), all_bits(&ideal));
+        assert_eq!(history_bits(&plain), history_bits(&ideal));
         assert!(ideal.est.chi.is_empty());
         let mut sims: Vec<Simulator> = (0..5)
             .map(|_| {
@@ -375,13 +304,13 @@ mod sensors {
             })
             .collect();
         for r in run_batch(&mut sims, 60.0, false, 1) {
-            assert_eq!(all_bits(&r.unwrap().0), all_bits(&plain));
+            assert_eq!(history_bits(&r.unwrap().0), history_bits(&plain));
         }
         let mut v = rect(3);
         v.set_sensors(SensorSuite::preset("vn200").unwrap())
             .unwrap();
         let hv = v.run(60.0, false, 1).unwrap().0;
-        assert_ne!(all_bits(&hv), all_bits(&plain));
+        assert_ne!(history_bits(&hv), history_bits(&plain));
         assert_eq!(hv.est.euler.len(), 3 * hv.len());
         let mut a = rect(3);
         a.set_actuators(Some(ActuatorConfig::surfaces(Servo {
@@ -390,8 +319,8 @@ mod sensors {
         })))
         .unwrap();
         assert_ne!(
-            all_bits(&a.run(60.0, false, 1).unwrap().0),
-            all_bits(&plain)
+            history_bits(&a.run(60.0, false, 1).unwrap().0),
+            history_bits(&plain)
         );
     }
 
@@ -420,7 +349,7 @@ mod sensors {
             .zip(&single)
         {
             let b = b.unwrap().0;
-            assert_eq!(all_bits(&b), all_bits(s));
+            assert_eq!(history_bits(&b), history_bits(s));
             assert_eq!(b.est, s.est);
         }
     }
