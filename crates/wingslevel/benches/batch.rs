@@ -1,33 +1,21 @@
-//! Criterion benchmark of batched open-loop steps: N aircraft near the 25 m/s trim stepped
-//! once by `wingslevel::batch::step_many` (rayon over chunks of 256), N = 1 .. 65,536.
+//! Criterion benchmark of batched open-loop steps: N aircraft near the 25 m/s trim (the
+//! examples' open-loop fleet, `examples/support/mod.rs`) stepped once by
+//! `wingslevel::batch::step_many` (rayon over chunks of 256), N = 1 .. 65,536.
 //! Throughput is in aircraft-steps per second.
+
+#[path = "../examples/support/mod.rs"]
+mod support;
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::time::Duration;
+use support::{open_loop_fleet, trimmed_aerosonde};
 use wingslevel::batch::step_many;
-use wingslevel::state::{self, State};
-use wingslevel::{AircraftParams, Dynamics, Inputs};
-
-fn fleet(d: &Dynamics, n: usize) -> (Vec<State>, Vec<Inputs>, Vec<nalgebra::Vector3<f64>>) {
-    let t = wingslevel::trim(d, 25.0, 0.0, f64::INFINITY).unwrap();
-    let xs = (0..n)
-        .map(|i| {
-            let mut x = t.state;
-            x[state::PN] = i as f64;
-            x[state::V] = 0.1 * ((i % 17) as f64 - 8.0);
-            x
-        })
-        .collect();
-    let us = vec![t.inputs; n];
-    let ws = vec![nalgebra::Vector3::new(0.0, 3.0, 0.0); n];
-    (xs, us, ws)
-}
 
 fn bench_batch(c: &mut Criterion) {
-    let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
+    let (d, t) = trimmed_aerosonde();
     let mut g = c.benchmark_group("batch");
     for n in [1usize, 16, 256, 4096, 65536] {
-        let (xs, us, ws) = fleet(&d, n);
+        let (xs, us, ws) = open_loop_fleet(&t, n);
         g.throughput(Throughput::Elements(n as u64));
         // In place on the same buffer: the fleet keeps flying, step after step, as in a
         // simulation loop (no allocation or copy in the timed region).
