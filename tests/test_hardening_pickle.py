@@ -191,3 +191,21 @@ def test_plan_from_legs_round_trip() -> None:
     again = _rt(plan)
     assert isinstance(again, type(plan))
     assert again.segments() == plan.segments()
+
+
+@pytest.mark.parametrize("change", ["set_plan", "set_wind", "set_gains", "set_autopilot"])
+def test_simulator_changed_after_construction_is_refused(ac: wl.Aircraft, change: str) -> None:
+    """A set_* call at time 0 leaves the construction arguments stale: pickling must refuse
+    instead of rebuilding the simulator as it was built."""
+    sim = wl.Simulator(ac, wl.autopilots.aotc(), wl.plans.circle(), None, seed=1)
+    calls = {
+        "set_plan": lambda: sim.set_plan(wl.plans.rectangle()),
+        "set_wind": lambda: sim.set_wind(wl.Wind((0.0, 5.0, 0.0))),
+        "set_gains": lambda: sim.set_gains({"roll_kp": 0.5}),
+        "set_autopilot": lambda: sim.set_autopilot(wl.autopilots.ratc()),
+    }
+    pickle.dumps(sim)  # as built: pickles
+    calls[change]()
+    assert sim.time == 0.0
+    with pytest.raises(TypeError, match=f"changed by {change}"):
+        pickle.dumps(sim)

@@ -474,6 +474,9 @@ class Simulator:
         )
         self._reset_seed: int | None = None
         self._custom_start = False
+        # The set_* methods called since construction (then the construction arguments no
+        # longer describe the simulator, and it does not pickle).
+        self._changed_by: list[str] = []
 
     def __reduce__(self) -> tuple[Any, ...]:
         """Pickle by construction arguments (and the seed of the last reset).
@@ -482,6 +485,13 @@ class Simulator:
         the state of its gust filters and autopilot integrators mid-flight is not
         carried, so pickling then raises ``TypeError`` instead of silently restarting.
         """
+        if self._changed_by:
+            names = ", ".join(f"{n}()" for n in dict.fromkeys(self._changed_by))
+            raise TypeError(
+                f"a Simulator changed by {names} after construction does not pickle: its "
+                "construction arguments no longer describe it; build a Simulator with the "
+                "new settings and pickle that"
+            )
         if self.time != 0.0 or self._custom_start:
             raise TypeError(
                 "a Simulator pickles only at the start of a flight from the plan's start "
@@ -667,6 +677,7 @@ class Simulator:
                 f"`wind` must be a wingslevel Wind, got {type(wind).__name__}"
             )
         self._core.set_wind(wind)
+        self._changed_by.append("set_wind")
 
     def set_gains(self, gains: dict[str, float]) -> None:
         """Change some gains in flight; the others, and every integrator and filter state,
@@ -687,6 +698,7 @@ class Simulator:
                 f"`gains` must be a dict name -> value, got {type(gains).__name__}"
             )
         self._core.set_gains({str(k): float(v) for k, v in gains.items()})
+        self._changed_by.append("set_gains")
 
     def set_autopilot(
         self, autopilot: AutopilotSpec, *, va: float | None = None, carry_states: bool = True
@@ -712,6 +724,7 @@ class Simulator:
                 f"`autopilot` must be a wingslevel AutopilotSpec, got {type(autopilot).__name__}"
             )
         self._core.set_autopilot(autopilot, va, carry_states)
+        self._changed_by.append("set_autopilot")
 
     def set_plan(self, plan: Plan) -> None:
         """Fly ``plan`` from the current state and time, from its first segment (the
@@ -728,6 +741,7 @@ class Simulator:
             )
         self._core.set_plan(plan)
         self._segments = plan.segments()
+        self._changed_by.append("set_plan")
 
 
 def _rebuild_simulator(
