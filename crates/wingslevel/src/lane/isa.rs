@@ -3,13 +3,13 @@
 //! The batched entry points ([`crate::batch`]) and the four-lane RK4 of every
 //! closed-loop group (`Dynamics::step4_from`, used by [`crate::sim::group`]) are compiled
 //! once per [`Isa`] with `#[target_feature]` over the same generic code
-//! ([`crate::lane`]), and the best level the processor has is used:
+//! ([`crate::lane`]); [`Isa::preferred`] is used unless another level is forced:
 //!
 //! - [`Isa::Sse2`]: the x86-64 baseline (and the only level elsewhere), [`F4`] lanes in two
 //!   128-bit registers;
 //! - [`Isa::Avx2`]: [`F4`] lanes in one 256-bit register;
 //! - [`Isa::Avx512`]: [`F8`](super::F8) lanes in one 512-bit register (`avx512f`; compiled on stable
-//!   Rust, used only where the processor has it).
+//!   Rust; only when forced, as it was measured slower than AVX2: see [`Isa::preferred`]).
 //!
 //! **Results are bit-identical across levels**: every level performs the same IEEE
 //! operations in the same order, and fused multiply-add is never enabled (Rust does not
@@ -19,7 +19,8 @@
 //!
 //! The level can be forced (for tests, or to compare): by the environment variable
 //! `WINGSLEVEL_ISA` = `sse2` | `avx2` | `avx512` | `auto`, read once at the first batched
-//! call (an unknown value, or a level the processor lacks, means `auto`), or by
+//! call (an unknown value, or a level the processor lacks, means `auto`, i.e.
+//! [`Isa::preferred`]), or by
 //! [`set_isa`], which refuses a level the processor lacks.
 
 use crate::error::{Error, Result};
@@ -71,9 +72,28 @@ impl Isa {
         Isa::ALL.into_iter().filter(|i| i.is_available()).collect()
     }
 
-    /// The best level this processor can run.
+    /// The highest level this processor can run (not always the fastest: see
+    /// [`Isa::preferred`]).
     pub fn best() -> Isa {
         *Isa::available().last().unwrap_or(&Isa::Sse2)
+    }
+
+    /// The level used when none is forced: AVX2 where the processor has it, else SSE2.
+    ///
+    /// AVX-512 is never chosen by itself, because it is the slowest level where it was
+    /// measured: on an Intel Xeon at 2.0 GHz (AVX-512 F/DQ/BW/VL), one thread,
+    /// `examples/open_loop_isa`, fat-LTO build, 4,096 aircraft: SSE2 658 ns, AVX2 379 ns,
+    /// AVX-512 913 ns per aircraft-step. With `avx512f` enabled the compiler moves the
+    /// lanes in and out of the registers with gathers and scatters (about half of that
+    /// level's time under `perf`); four lanes with AVX-512VL were as slow, and eight lanes
+    /// in two AVX2 registers were no faster than four in one. The level stays selectable
+    /// (`WINGSLEVEL_ISA=avx512`, [`set_isa`]) and bit-identical to the others.
+    pub fn preferred() -> Isa {
+        if Isa::Avx2.is_available() {
+            Isa::Avx2
+        } else {
+            Isa::Sse2
+        }
     }
 
     fn from_name(s: &str) -> Option<Isa> {
@@ -86,7 +106,7 @@ impl Isa {
 /// 0: not chosen by [`set_isa`]; else 1 + the index in [`Isa::ALL`].
 static FORCED: AtomicU8 = AtomicU8::new(0);
 
-/// The level from `WINGSLEVEL_ISA` (or the best one), decided once.
+/// The level from `WINGSLEVEL_ISA` (or [`Isa::preferred`]), decided once.
 fn from_env() -> Isa {
     static ENV: OnceLock<Isa> = OnceLock::new();
     *ENV.get_or_init(|| {
@@ -94,12 +114,12 @@ fn from_env() -> Isa {
             .ok()
             .and_then(|s| Isa::from_name(&s))
             .filter(|i| i.is_available())
-            .unwrap_or_else(Isa::best)
+            .unwrap_or_else(Isa::preferred)
     })
 }
 
 /// The level the batched steppers use now: the one given to [`set_isa`], else the one of
-/// `WINGSLEVEL_ISA`, else the best the processor has.
+/// `WINGSLEVEL_ISA`, else [`Isa::preferred`].
 pub fn active() -> Isa {
     match FORCED.load(Ordering::Relaxed) {
         0 => from_env(),
@@ -108,7 +128,7 @@ pub fn active() -> Isa {
 }
 
 /// Force the level of the batched steppers for the whole process (`None`: back to
-/// `WINGSLEVEL_ISA` or the best). A level the processor lacks is refused. Results do not
+/// `WINGSLEVEL_ISA` or [`Isa::preferred`]). A level the processor lacks is refused. Results do not
 /// depend on it (see the module docs), only the speed does.
 pub fn set_isa(isa: Option<Isa>) -> Result<()> {
     let k = match isa {
@@ -131,4 +151,18 @@ pub fn set_isa(isa: Option<Isa>) -> Result<()> {
     };
     FORCED.store(k, Ordering::Relaxed);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Isa;
+
+    #[test]
+    fn the_preferred_level_is_avx2_where_available_and_never_avx512() {
+        let p = Isa::preferred();
+        assert!(p.is_available());
+        assert_ne!(p, Isa::Avx512);
+        assert_eq!(Isa::Avx2.is_available(), p == Isa::Avx2);
+        assert!(Isa::best() >= p);
+    }
 }
