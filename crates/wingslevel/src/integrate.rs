@@ -1,7 +1,7 @@
 //! Classical fourth-order Runge-Kutta with a fixed step, on nalgebra vectors ([`rk4`]) and
 //! on arrays of [`Lane`]s ([`rk4_lanes_from`], the form the aircraft model is stepped in).
 
-use crate::lane::Lane;
+use crate::lane::{Lane, component_loop_fence};
 use nalgebra::SVector;
 
 /// One RK4 step of `dt` for `xdot = f(x)`; `f` is evaluated at all four stages.
@@ -49,17 +49,20 @@ pub fn rk4_lanes_from<L: Lane, const N: usize>(
     rk4_combine(x, &k1, &k2, &k3, &k4, dt)
 }
 
-/// The RK4 stage point `x + k h`, entry by entry.
+/// The RK4 stage point `x + k h`, entry by entry (lanes packed per entry:
+/// [`component_loop_fence`]).
 #[inline(always)]
 pub fn rk4_stage<L: Lane, const N: usize>(x: &[L; N], k: &[L; N], h: f64) -> [L; N] {
     let mut s = *x;
     for i in 0..N {
+        component_loop_fence::<L>();
         s[i] = x[i] + k[i] * h;
     }
     s
 }
 
-/// The RK4 update `x + (k1 + (k2 + k3) 2 + k4) dt / 6`, entry by entry.
+/// The RK4 update `x + (k1 + (k2 + k3) 2 + k4) dt / 6`, entry by entry (lanes packed per
+/// entry: [`component_loop_fence`]).
 #[inline(always)]
 pub fn rk4_combine<L: Lane, const N: usize>(
     x: &[L; N],
@@ -71,6 +74,7 @@ pub fn rk4_combine<L: Lane, const N: usize>(
 ) -> [L; N] {
     let mut n = *x;
     for i in 0..N {
+        component_loop_fence::<L>();
         n[i] = x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (dt / 6.0);
     }
     n

@@ -80,13 +80,13 @@ impl Isa {
 
     /// The level used when none is forced: AVX2 where the processor has it, else SSE2.
     ///
-    /// AVX-512 is never chosen by itself, because it is the slowest level where it was
-    /// measured: on an Intel Xeon at 2.0 GHz (AVX-512 F/DQ/BW/VL), one thread,
-    /// `examples/open_loop_isa`, fat-LTO build, 4,096 aircraft: SSE2 658 ns, AVX2 379 ns,
-    /// AVX-512 913 ns per aircraft-step. With `avx512f` enabled the compiler moves the
-    /// lanes in and out of the registers with gathers and scatters (about half of that
-    /// level's time under `perf`); four lanes with AVX-512VL were as slow, and eight lanes
-    /// in two AVX2 registers were no faster than four in one. The level stays selectable
+    /// AVX-512 is never chosen by itself, because it is slower than AVX2 where it was
+    /// measured: an Intel Xeon (family 6, model 85, Skylake-SP) at 2.0 GHz, AVX-512
+    /// F/DQ/CD/BW/VL, one thread, `examples/open_loop_isa`, fat-LTO build, 4,096 aircraft,
+    /// two alternated runs: SSE2 824-902 ns, AVX2 462-470 ns, AVX-512 547-554 ns per
+    /// aircraft-step. (Before [`crate::lane::component_loop_fence`] the compiler moved the
+    /// lanes of RK4's component loops with gathers and scatters and AVX-512 took
+    /// 1,044-1,115 ns in the same runs.) The level stays selectable
     /// (`WINGSLEVEL_ISA=avx512`, [`set_isa`]) and bit-identical to the others.
     pub fn preferred() -> Isa {
         if Isa::Avx2.is_available() {

@@ -20,7 +20,8 @@
 //!   and an API that changes between minor versions. `std::arch` intrinsics would be
 //!   written once per level (three copies of the physics, the duplication this module
 //!   exists to remove), and `std::simd` is not stable.
-//! - **Upkeep:** about 250 lines, no dependency, no `unsafe` outside [`isa`].
+//! - **Upkeep:** about 250 lines, no dependency, no `unsafe` outside [`isa`] and
+//!   [`component_loop_fence`] (an empty inline-assembly statement).
 //!
 //! Branches of the model (stall blend, small airspeed, clamps) are written as
 //! comparisons, masks and [`Lane::select`]; rare fallbacks (out-of-range arguments of the
@@ -241,6 +242,29 @@ impl Lane for f64 {
     #[inline(always)]
     fn add_shl52(a: u64, b: u64) -> u64 {
         a.wrapping_add(b << 52)
+    }
+}
+
+/// Keeps LLVM's loop vectoriser out of a loop over the components of an array of packed
+/// lanes (call it once in the loop body; for `f64` it does nothing).
+///
+/// After the lane loops of a packed operation are unrolled, a loop such as RK4's
+/// `for i in 0..13 { s[i] = x[i] + k[i] * h }` has a scalar body, and with AVX-512 enabled
+/// the loop vectoriser vectorises it *across components*: eight components of one lane at
+/// a time, loaded with gathers and stored with scatters (measured: 191 gathers and 64
+/// scatters in the AVX-512 open-loop stepper, about half of its time, which made it
+/// slower than AVX2). The vectoriser refuses a loop that contains inline assembly, so an
+/// empty statement here leaves the loop to the SLP vectoriser, which packs the lanes of
+/// each component into one register as intended. The statement has no instructions and
+/// no operands and touches no memory, stack or flags, so values stay in registers across
+/// it; it does not change any result.
+#[inline(always)]
+pub fn component_loop_fence<L: Lane>() {
+    #[cfg(any(target_arch = "x86_64", target_arch = "x86", target_arch = "aarch64"))]
+    if L::WIDTH > 1 {
+        // SAFETY: an empty assembly statement: no instructions, no operands, and it
+        // declares that it touches no memory, stack or flags.
+        unsafe { std::arch::asm!("", options(nomem, nostack, preserves_flags)) };
     }
 }
 
