@@ -110,7 +110,69 @@ pub fn step_many_flat_on(
     }
 }
 
-/// [`step_rows`] compiled for `isa` (when the processor has it).
+/// One RK4 step of one group of lanes: the physics, compiled once per level (the chunk
+/// loops around it, [`step_rows`] and [`step_rows_flat`], only move rows in and out of
+/// lanes and share these kernels, so the model is compiled three times for the batched
+/// steppers rather than once per entry point and level).
+///
+/// `#[inline(never)]` keeps one copy per level: inlined into each caller it would be
+/// compiled again for each, for no gain (one call per group of four or eight aircraft).
+#[inline(never)]
+fn group_baseline(d: &Dynamics, x: &[F4; 13], u: &[F4; 4], w: &[F4; 3]) -> [F4; 13] {
+    d.step_lanes(x, u, w)
+}
+
+/// [`group_baseline`] in AVX2 registers.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+fn group_avx2(d: &Dynamics, x: &[F4; 13], u: &[F4; 4], w: &[F4; 3]) -> [F4; 13] {
+    d.step_lanes(x, u, w)
+}
+
+/// [`group_baseline`] of eight lanes in AVX-512 registers.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline(never)]
+fn group_avx512(d: &Dynamics, x: &[F8; 13], u: &[F8; 4], w: &[F8; 3]) -> [F8; 13] {
+    d.step_lanes(x, u, w)
+}
+
+/// One aircraft of a ragged last group (the scalar path, compiled once).
+#[inline(never)]
+fn row_step(d: &Dynamics, x: &[f64; 13], u: &[f64; 4], w: &[f64; 3]) -> [f64; 13] {
+    d.step_lanes(x, u, w)
+}
+
+/// `$body` with `$kernel` bound to the group kernel of `$isa` (when the processor has it,
+/// else the baseline's), and `$lane` to its lane type.
+macro_rules! on_level {
+    ($isa:expr, $d:expr, |$lane:ident, $kernel:ident| $body:expr) => {{
+        #[cfg(target_arch = "x86_64")]
+        {
+            if $isa == Isa::Avx512 && Isa::Avx512.is_available() {
+                type $lane = F8;
+                // SAFETY: the processor has AVX-512F (checked just above).
+                let $kernel =
+                    |x: &[F8; 13], u: &[F8; 4], w: &[F8; 3]| unsafe { group_avx512($d, x, u, w) };
+                return $body;
+            }
+            if $isa == Isa::Avx2 && Isa::Avx2.is_available() {
+                type $lane = F4;
+                // SAFETY: the processor has AVX2 (checked just above).
+                let $kernel =
+                    |x: &[F4; 13], u: &[F4; 4], w: &[F4; 3]| unsafe { group_avx2($d, x, u, w) };
+                return $body;
+            }
+        }
+        let _ = $isa;
+        type $lane = F4;
+        let $kernel = |x: &[F4; 13], u: &[F4; 4], w: &[F4; 3]| group_baseline($d, x, u, w);
+        $body
+    }};
+}
+
+/// [`step_rows`] on the group kernel of `isa`.
 fn step_rows_on(
     isa: Isa,
     d: &Dynamics,
@@ -118,58 +180,25 @@ fn step_rows_on(
     us: &[Inputs],
     ws: Option<&[Vector3<f64>]>,
 ) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        #[target_feature(enable = "avx2")]
-        fn avx2(d: &Dynamics, xs: &mut [State], us: &[Inputs], ws: Option<&[Vector3<f64>]>) {
-            step_rows::<F4>(d, xs, us, ws);
-        }
-        #[target_feature(enable = "avx512f")]
-        fn avx512(d: &Dynamics, xs: &mut [State], us: &[Inputs], ws: Option<&[Vector3<f64>]>) {
-            step_rows::<F8>(d, xs, us, ws);
-        }
-        if isa == Isa::Avx512 && isa.is_available() {
-            // SAFETY: the processor has AVX-512F (checked just above).
-            return unsafe { avx512(d, xs, us, ws) };
-        }
-        if isa == Isa::Avx2 && isa.is_available() {
-            // SAFETY: the processor has AVX2 (checked just above).
-            return unsafe { avx2(d, xs, us, ws) };
-        }
-    }
-    let _ = isa;
-    step_rows::<F4>(d, xs, us, ws);
+    on_level!(isa, d, |L, kernel| step_rows::<L>(d, kernel, xs, us, ws))
 }
 
-/// [`step_rows_flat`] compiled for `isa` (when the processor has it).
+/// [`step_rows_flat`] on the group kernel of `isa`.
 fn step_rows_flat_on(isa: Isa, d: &Dynamics, xs: &mut [f64], us: &[f64], ws: Option<&[f64]>) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        #[target_feature(enable = "avx2")]
-        fn avx2(d: &Dynamics, xs: &mut [f64], us: &[f64], ws: Option<&[f64]>) {
-            step_rows_flat::<F4>(d, xs, us, ws);
-        }
-        #[target_feature(enable = "avx512f")]
-        fn avx512(d: &Dynamics, xs: &mut [f64], us: &[f64], ws: Option<&[f64]>) {
-            step_rows_flat::<F8>(d, xs, us, ws);
-        }
-        if isa == Isa::Avx512 && isa.is_available() {
-            // SAFETY: the processor has AVX-512F (checked just above).
-            return unsafe { avx512(d, xs, us, ws) };
-        }
-        if isa == Isa::Avx2 && isa.is_available() {
-            // SAFETY: the processor has AVX2 (checked just above).
-            return unsafe { avx2(d, xs, us, ws) };
-        }
-    }
-    let _ = isa;
-    step_rows_flat::<F4>(d, xs, us, ws);
+    on_level!(isa, d, |L, kernel| step_rows_flat::<L>(
+        d, kernel, xs, us, ws
+    ))
 }
 
-/// One chunk of [`step_many`]: groups of `L::WIDTH` rows in lock step, the remainder one
-/// by one.
-#[inline(always)]
-fn step_rows<L: Lane>(d: &Dynamics, xs: &mut [State], us: &[Inputs], ws: Option<&[Vector3<f64>]>) {
+/// One chunk of [`step_many`]: groups of `L::WIDTH` rows in lock step through `kernel`,
+/// the remainder one by one.
+fn step_rows<L: Lane>(
+    d: &Dynamics,
+    kernel: impl Fn(&[L; 13], &[L; 4], &[L; 3]) -> [L; 13],
+    xs: &mut [State],
+    us: &[Inputs],
+    ws: Option<&[Vector3<f64>]>,
+) {
     let wind = |i: usize, c: usize| ws.map_or(0.0, |w| w[i][c]);
     let mut groups = xs.chunks_exact_mut(L::WIDTH);
     let mut i = 0;
@@ -177,7 +206,7 @@ fn step_rows<L: Lane>(d: &Dynamics, xs: &mut [State], us: &[Inputs], ws: Option<
         let x: [L; 13] = std::array::from_fn(|c| L::from_fn(|l| g[l][c]));
         let u: [L; 4] = std::array::from_fn(|c| L::from_fn(|l| us[i + l].to_array()[c]));
         let w: [L; 3] = std::array::from_fn(|c| L::from_fn(|l| wind(i + l, c)));
-        let next = d.step_lanes(&x, &u, &w);
+        let next = kernel(&x, &u, &w);
         for (l, xl) in g.iter_mut().enumerate() {
             for c in 0..13 {
                 xl[c] = next[c].lane(l);
@@ -187,15 +216,20 @@ fn step_rows<L: Lane>(d: &Dynamics, xs: &mut [State], us: &[Inputs], ws: Option<
     }
     for x in groups.into_remainder() {
         let w = [wind(i, 0), wind(i, 1), wind(i, 2)];
-        let next = d.step_lanes(&std::array::from_fn(|c| x[c]), &us[i].to_array(), &w);
+        let next = row_step(d, &std::array::from_fn(|c| x[c]), &us[i].to_array(), &w);
         *x = State::from(next);
         i += 1;
     }
 }
 
 /// One chunk of [`step_many_flat`], as [`step_rows`].
-#[inline(always)]
-fn step_rows_flat<L: Lane>(d: &Dynamics, xs: &mut [f64], us: &[f64], ws: Option<&[f64]>) {
+fn step_rows_flat<L: Lane>(
+    d: &Dynamics,
+    kernel: impl Fn(&[L; 13], &[L; 4], &[L; 3]) -> [L; 13],
+    xs: &mut [f64],
+    us: &[f64],
+    ws: Option<&[f64]>,
+) {
     let wind = |i: usize, c: usize| ws.map_or(0.0, |w| w[3 * i + c]);
     let mut groups = xs.chunks_exact_mut(13 * L::WIDTH);
     let mut i = 0;
@@ -203,7 +237,7 @@ fn step_rows_flat<L: Lane>(d: &Dynamics, xs: &mut [f64], us: &[f64], ws: Option<
         let x: [L; 13] = std::array::from_fn(|c| L::from_fn(|l| g[13 * l + c]));
         let u: [L; 4] = std::array::from_fn(|c| L::from_fn(|l| us[4 * (i + l) + c]));
         let w: [L; 3] = std::array::from_fn(|c| L::from_fn(|l| wind(i + l, c)));
-        let next = d.step_lanes(&x, &u, &w);
+        let next = kernel(&x, &u, &w);
         for l in 0..L::WIDTH {
             for c in 0..13 {
                 g[13 * l + c] = next[c].lane(l);
@@ -215,7 +249,7 @@ fn step_rows_flat<L: Lane>(d: &Dynamics, xs: &mut [f64], us: &[f64], ws: Option<
         let x: [f64; 13] = std::array::from_fn(|c| row[c]);
         let u: [f64; 4] = std::array::from_fn(|c| us[4 * i + c]);
         let w = [wind(i, 0), wind(i, 1), wind(i, 2)];
-        row.copy_from_slice(&d.step_lanes(&x, &u, &w));
+        row.copy_from_slice(&row_step(d, &x, &u, &w));
         i += 1;
     }
 }
