@@ -76,6 +76,23 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
         _LEFT_OUT.extend(it.nodeid for it in gone)
 
 
+def pytest_sessionfinish(session: pytest.Session) -> None:
+    """Under pytest-xdist (a worker): hand the counts below to the controller, which prints them."""
+    out = getattr(session.config, "workeroutput", None)
+    if out is not None:
+        out["wl_property_calls"] = _PROPERTY_CALLS[0]
+        out["wl_left_out"] = list(_LEFT_OUT)
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_testnodedown(node: object, error: object) -> None:
+    """Under pytest-xdist (the controller): gather each worker's counts (every worker
+    collects every test, so the checks left out are the union, the calls the sum)."""
+    out = getattr(node, "workeroutput", {})
+    _PROPERTY_CALLS[0] += int(out.get("wl_property_calls", 0))
+    _LEFT_OUT.extend(n for n in out.get("wl_left_out", ()) if n not in _LEFT_OUT)
+
+
 def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter) -> None:
     """Print the property tests' call total (when they ran) and the checks left out."""
     if _PROPERTY_CALLS[0]:
