@@ -80,13 +80,14 @@ impl Isa {
 
     /// The level used when none is forced: AVX2 where the processor has it, else SSE2.
     ///
-    /// AVX-512 is never chosen by itself, because it is slower than AVX2 where it was
+    /// AVX-512 is never chosen by itself, because it is not faster than AVX2 where it was
     /// measured: an Intel Xeon (family 6, model 85, Skylake-SP) at 2.0 GHz, AVX-512
     /// F/DQ/CD/BW/VL, one thread, `examples/open_loop_isa`, fat-LTO build, 4,096 aircraft,
     /// two alternated runs: SSE2 824-902 ns, AVX2 462-470 ns, AVX-512 547-554 ns per
     /// aircraft-step. (Before [`crate::lane::component_loop_fence`] the compiler moved the
     /// lanes of RK4's component loops with gathers and scatters and AVX-512 took
-    /// 1,044-1,115 ns in the same runs.) The level stays selectable
+    /// 1,044-1,115 ns in the same runs; two later runs: AVX2 433-439, AVX-512 434-534
+    /// ns.) The level stays selectable
     /// (`WINGSLEVEL_ISA=avx512`, [`set_isa`]) and bit-identical to the others.
     pub fn preferred() -> Isa {
         if Isa::Avx2.is_available() {
