@@ -27,8 +27,11 @@ use support::fingerprint_flights::{Fnv1a64, cases, hash_history};
 ///   kernels (Euler angles and course of the state, the orbit and line followers' arc
 ///   tangents, the gusts' decay `e^{-h}`; the u-gust noise variance taken from the
 ///   second-order series when `h_u = h_v`; the orbit distance `sqrt(dn^2 + de^2)` instead of
-///   `hypot`): trajectories move by at most 1.5e-12 m over 150 s flights.
-const EXPECTED_TOTAL: u64 = 0xd4a7_cd01_b449_7707;
+///   `hypot`): trajectories move by at most 1.5e-12 m over 150 s flights;
+/// - 0xae90_c481_b413_e62d: the kernels' polynomials evaluated by Estrin's scheme instead of
+///   Horner's (`math::poly`; a shorter dependency chain, the same error bounds):
+///   positions move by at most 6.5e-13 m over 150 s flights (calm, steady wind, gusts).
+const EXPECTED_TOTAL: u64 = 0xae90_c481_b413_e62d;
 
 #[test]
 fn fnv1a_matches_the_published_test_vectors() {

@@ -28,16 +28,45 @@ pub use asin::asin;
 pub use atan2::{atan, atan2};
 pub use exp::{EXP_MAX, EXP_MIN, exp};
 
-use crate::lane::Lane;
+use crate::lane::{Lane, component_loop_fence};
 
-/// `c[0] + z (c[1] + z (c[2] + ...))`, Horner's scheme.
+/// `c[0] + c[1] z + c[2] z^2 + ...`, by Estrin's scheme: neighbouring terms are paired,
+/// `c[2i] + c[2i+1] z`, then the pairs with `z^2`, then those with `z^4`, and so on, so
+/// the dependency chain is `log2(N)` multiply-adds deep instead of Horner's `N - 1`. The
+/// kernels are on the critical path of every derivative of the step (the angle of attack,
+/// the stall blend, the sideslip), where the latency is the cost; the order of operations
+/// is fixed, so every lane and the `f64` path give the same bits.
 #[inline(always)]
 pub(crate) fn poly<L: Lane, const N: usize>(z: L, c: &[f64; N]) -> L {
-    let mut acc = L::splat(c[N - 1]);
-    for &ci in c[..N - 1].iter().rev() {
-        acc = acc * z + ci;
+    const { assert!(N >= 1 && N <= 16, "poly: 1 to 16 coefficients") };
+    // Four levels at most (N <= 16), each with bounds known at compile time, so the whole
+    // scheme unrolls into straight-line code.
+    let mut t = [L::splat(0.0); 16];
+    // Level 1: the pairs of coefficients.
+    for i in 0..N / 2 {
+        component_loop_fence::<L>();
+        t[i] = L::splat(c[2 * i + 1]) * z + c[2 * i];
     }
-    acc
+    if N % 2 == 1 {
+        t[N / 2] = L::splat(c[N - 1]);
+    }
+    let mut n = N.div_ceil(2);
+    let mut zp = z * z;
+    // Levels 2 to 4: `t[2i]`, `t[2i+1]` are read before `t[i]` is written, as `2i >= i`.
+    for _ in 0..3 {
+        if n > 1 {
+            for i in 0..n / 2 {
+                component_loop_fence::<L>();
+                t[i] = t[2 * i] + t[2 * i + 1] * zp;
+            }
+            if n % 2 == 1 {
+                t[n / 2] = t[n - 1];
+            }
+            n = n.div_ceil(2);
+            zp = zp * zp;
+        }
+    }
+    t[0]
 }
 
 /// Sine and cosine, lane by lane (libm; see the module docs).
