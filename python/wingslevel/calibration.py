@@ -53,8 +53,6 @@ What is set by rule, not fitted:
   datasheet, = 316 deg/s at the shaft, halved by a linkage giving +-30 deg of surface for
   +-60 deg of shaft, *assumed*); transport delay 0.01 s (half the 20 ms frame of the
   standard 50 Hz servo PWM: the mean wait for the next pulse);
-What is set by rule, not fitted:
-
 * common: 150 m AGL, 3 m/s wind from the west, airspeed 25 m/s, line gain k_path 0.02
   1/m; sensors "vn200" (the paper's aircraft flew on a VN200 IMU/GPS estimate, so the
   autopilot and guidance fly on the onboard EKF and the table cells are computed from the
