@@ -55,6 +55,9 @@ use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, check_positive};
+use crate::lane::Lane;
+
+mod lanes;
 
 /// Turbulence intensity of the Dryden table (Beard & McLain, Table 4.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -306,17 +309,19 @@ const SERIES_SHORT_H: f64 = 0.006;
 /// Terms of the short fixed-length series.
 const SERIES_SHORT_TERMS: usize = 8;
 
-/// The first `N` terms of the series of [`second_order_q`], without tests.
+/// The first `N` terms of the series of [`second_order_q`], without tests, for one `h` or
+/// several in lanes (the same operations lane by lane; see [`lanes`]).
 #[inline(always)]
-fn second_order_q_terms<const N: usize>(h: f64) -> [f64; 3] {
+fn second_order_q_terms<L: Lane, const N: usize>(h: L) -> [L; 3] {
     let hk = [h, h * h, h * h * h];
-    let mut q = [0.0; 3];
-    let mut p = 2.0;
+    let mut q = [L::splat(0.0); 3];
+    let mut p = L::splat(2.0);
     for n in 0..N {
         for k in 0..3 {
-            q[k] += p * hk[k] * INV[n + k + 1];
+            q[k] = q[k] + p * hk[k] * INV[n + k + 1];
         }
-        p *= -2.0 * h * INV[n + 1];
+        // `-2 h / (n + 1)`, as `-2.0 * h * INV[n + 1]` (IEEE products commute).
+        p = p * (h * -2.0 * INV[n + 1]);
     }
     q
 }
@@ -338,9 +343,9 @@ fn second_order_q(h: f64) -> [f64; 3] {
             // their sum (less than half an ulp) and leave it unchanged, so this gives
             // the adaptive loop's bits (unit test).
             return if h <= SERIES_SHORT_H {
-                second_order_q_terms::<SERIES_SHORT_TERMS>(h)
+                second_order_q_terms::<f64, SERIES_SHORT_TERMS>(h)
             } else {
-                second_order_q_terms::<SERIES_FIXED_TERMS>(h)
+                second_order_q_terms::<f64, SERIES_FIXED_TERMS>(h)
             };
         }
         let hk = [h, h * h, h * h * h];
@@ -370,11 +375,13 @@ fn second_order_q(h: f64) -> [f64; 3] {
 }
 
 /// Cholesky factor `(l11, l21, l22)` of the symmetric 2x2 matrix `[[q11, q12], [q12, q22]]`,
-/// clamped at zero for round-off.
-fn cholesky2(q: [f64; 3]) -> (f64, f64, f64) {
-    let l11 = q[0].max(0.0).sqrt();
-    let l21 = if l11 > 0.0 { q[1] / l11 } else { 0.0 };
-    let l22 = (q[2] - l21 * l21).max(0.0).sqrt();
+/// clamped at zero for round-off (one matrix, or several in lanes).
+#[inline(always)]
+fn cholesky2<L: Lane>(q: [L; 3]) -> (L, L, L) {
+    let zero = L::splat(0.0);
+    let l11 = q[0].max(zero).sqrt();
+    let l21 = L::select(l11.gt(zero), q[1] / l11, zero);
+    let l22 = (q[2] - l21 * l21).max(zero).sqrt();
     (l11, l21, l22)
 }
 
@@ -468,12 +475,13 @@ impl DrydenGusts {
     /// The current body-frame gust (u_g, v_g, w_g) in m/s, without stepping.
     pub fn gust_body(&self) -> Vector3<f64> {
         let p = &self.params;
-        let lat = |x: &[f64; 2]| LAT_GAIN * (x[0] - LAT_C * x[1]);
-        Vector3::new(
-            p.sigma_u * self.x_u,
-            p.sigma_v * lat(&self.x_v),
-            p.sigma_w * lat(&self.x_w),
-        )
+        let [u, v, w] = gust_of(
+            [p.sigma_u, p.sigma_v, p.sigma_w],
+            self.x_u,
+            self.x_v,
+            self.x_w,
+        );
+        Vector3::new(u, v, w)
     }
 
     /// Advance the filters by `dt` (s) at airspeed `va` (m/s) and return the new body-frame
@@ -534,7 +542,13 @@ fn step_longitudinal_e(x: &mut f64, h: f64, e: f64, q: Option<f64>, n: f64) {
         Some(q) if h < H_FORGET => (e, q),
         _ => first_order_e(h, e),
     };
-    *x = phi * *x + q.sqrt() * n;
+    *x = longitudinal_update(*x, phi, q, n);
+}
+
+/// The first-order filter's new state from decay `phi`, noise variance `q` and draw `n`.
+#[inline(always)]
+fn longitudinal_update<L: Lane>(x: L, phi: L, q: L, n: L) -> L {
+    phi * x + q.sqrt() * n
 }
 
 /// One exact step of the time-normalised second-order (v or w) filter over `h = a dt`.
@@ -550,11 +564,24 @@ fn step_lateral_e(x: &mut [f64; 2], h: f64, e: f64, l: (f64, f64, f64), n1: f64,
         return;
     }
     let hh = if h >= H_FORGET { 0.0 } else { h };
+    *x = lateral_update(*x, hh, e, l, n1, n2);
+}
+
+/// The second-order filter's new states: `Phi x + L n` with `Phi = e [[1, 0], [hh, 1]]`
+/// (`hh = h`, or 0 once the filter forgets) and `l` the Cholesky factor of its noise.
+#[inline(always)]
+fn lateral_update<L: Lane>(x: [L; 2], hh: L, e: L, l: (L, L, L), n1: L, n2: L) -> [L; 2] {
     let (l11, l21, l22) = l;
     let x1 = e * x[0];
     let x2 = e * (hh * x[0] + x[1]);
-    x[0] = x1 + l11 * n1;
-    x[1] = x2 + l21 * n1 + l22 * n2;
+    [x1 + l11 * n1, x2 + l21 * n1 + l22 * n2]
+}
+
+/// The body-frame gust of the filter states (`sigma`: u, v, w intensities).
+#[inline(always)]
+fn gust_of<L: Lane>(sigma: [L; 3], x_u: L, x_v: [L; 2], x_w: [L; 2]) -> [L; 3] {
+    let lat = |x: [L; 2]| (x[0] - x[1] * LAT_C) * LAT_GAIN;
+    [sigma[0] * x_u, sigma[1] * lat(x_v), sigma[2] * lat(x_w)]
 }
 
 /// One standard normal draw.

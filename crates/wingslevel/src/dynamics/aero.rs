@@ -33,6 +33,21 @@ pub struct AirLanes<L> {
 }
 
 impl<L: Lane> AirLanes<L> {
+    /// The air data of lane `i` (`i < L::WIDTH`).
+    #[inline]
+    pub fn lane(&self, i: usize) -> AirData {
+        AirData {
+            va: self.va.lane(i),
+            alpha: self.alpha.lane(i),
+            beta: self.beta.lane(i),
+            v_air: Vector3::new(
+                self.v_air[0].lane(i),
+                self.v_air[1].lane(i),
+                self.v_air[2].lane(i),
+            ),
+        }
+    }
+
     /// Air data from the air-relative body velocity: below [`VA_MIN`] alpha and beta are
     /// zero (a NaN airspeed is not).
     #[inline(always)]

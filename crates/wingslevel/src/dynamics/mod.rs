@@ -429,6 +429,25 @@ pub fn air_lanes<L: Lane>(x: &[L; 13], r: &[[L; 3]; 3], wind_ned: &Vec3<L>) -> A
     ])
 }
 
+/// [`air_lanes`] of four aircraft compiled for `isa` when the processor has it (AVX2
+/// registers hold the four lanes), else for the SSE2 baseline; bit-identical across levels.
+pub(crate) fn air4_on(isa: crate::lane::isa::Isa, x: &[F4; 13], r: &[[F4; 3]; 3], w: &V3) -> Air4 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use crate::lane::isa::Isa;
+        #[target_feature(enable = "avx2")]
+        fn avx2(x: &[F4; 13], r: &[[F4; 3]; 3], w: &V3) -> Air4 {
+            air_lanes(x, r, w)
+        }
+        if isa >= Isa::Avx2 && Isa::Avx2.is_available() {
+            // SAFETY: the processor has AVX2 (checked just above).
+            return unsafe { avx2(x, r, w) };
+        }
+    }
+    let _ = isa;
+    air_lanes(x, r, w)
+}
+
 /// [`normalize_quat`] of one state or several in lock step.
 #[inline(always)]
 pub fn normalize_quat_lanes<L: Lane>(x: &mut [L; 13]) {

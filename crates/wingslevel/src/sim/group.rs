@@ -6,20 +6,23 @@
 //! and the environments ([`crate::env`]) step their groups through it too. For each
 //! simulator the step is: guidance (path manager, follower with its cache), sensors and
 //! estimator, autopilot, input override, servos and wind ([`Simulator::begin_step`]); the
-//! RK4; then errors, estimate and record ([`Simulator::end_step`]). The RK4s (and the
-//! rotation, kinematics and air data of the new states) are made in lanes
-//! ([`Dynamics::step4_from`], bit-identical lane by lane to [`Dynamics::step_from`]) when
-//! two or more simulators of the group fly the same aircraft with the same step, else one
-//! by one; which path runs never changes a bit of the result.
+//! RK4; then errors, estimate and record ([`Simulator::end_step`]). When two or more
+//! simulators of the group fly the same aircraft with the same step, the Dryden gusts
+//! ([`WindModel::sample_lanes`], in the usual case of short normalised steps) and the RK4s
+//! (with the rotation, kinematics and air data of the new states) are made in lanes
+//! ([`Dynamics::step4_from`], bit-identical lane by lane to [`Dynamics::step_from`]), else
+//! one by one; which path runs never changes a bit of the result.
 
 use super::history::History;
 use super::run_loop::{RunEnd, RunLoop};
 use super::simulator::Simulator;
 use super::step::{StepEnd, StepStart};
-use crate::dynamics::{Air4, Dynamics};
+use crate::dynamics::{Air4, Dynamics, air4_on};
 use crate::error::Result;
-use crate::lane::{F4, LANES, V3};
+use crate::lane::{F4, LANES, V3, isa};
 use crate::state::{Inputs, State};
+use crate::wind::WindModel;
+use nalgebra::{Matrix3, Vector3};
 
 /// What replaces the autopilot's inputs of one simulator in a step (`None`: its own).
 pub type InputOverride<'a> = Option<&'a dyn Fn(&Inputs) -> Inputs>;
@@ -67,27 +70,65 @@ pub fn step_group(
         }
         return results;
     }
+    // The winds first: the gusts of the group in lanes when all of them can be.
+    let mut r_bi = [Matrix3::zeros(); LANES];
+    let mut va = [0.0; LANES];
+    for (j, &i) in active.iter().enumerate() {
+        r_bi[j] = sims[i].start_rotation();
+        if sims[i].wind.gusts.is_some() {
+            va[j] = sims[i].steady_airspeed(&r_bi[j]);
+        }
+    }
+    let dt = sims[active[0]].dynamics.dt();
+    let winds = {
+        let mut models: [Option<&mut WindModel>; LANES] = Default::default();
+        for (i, s) in sims.iter_mut().enumerate() {
+            if let Some(j) = active.iter().position(|&a| a == i) {
+                models[j] = Some(&mut s.wind);
+            }
+        }
+        WindModel::sample_lanes(&mut models[..n], &r_bi[..n], &va[..n], dt)
+    };
+    let mut wind = [Vector3::zeros(); LANES];
+    for (j, &i) in active.iter().enumerate() {
+        let s = &mut *sims[i];
+        wind[j] = match &winds {
+            Some(w) => w[j],
+            None if s.wind.gusts.is_some() => s.wind.sample(&r_bi[j], va[j], dt),
+            None => s.wind.steady_ned,
+        };
+    }
+    // Lanes beyond the active ones repeat the first (their results are dropped).
+    let src = |l: usize| if l < n { l } else { 0 };
+    let x: [F4; 13] =
+        std::array::from_fn(|c| F4(std::array::from_fn(|l| sims[active[src(l)]].x[c])));
+    let r: [[F4; 3]; 3] = std::array::from_fn(|i| {
+        std::array::from_fn(|k| F4(std::array::from_fn(|l| r_bi[src(l)][(i, k)])))
+    });
+    let w: V3 = std::array::from_fn(|c| F4(std::array::from_fn(|l| wind[src(l)][c])));
+    // The start-of-step air data: in lanes when the gusts were (every step's wind is new),
+    // else each step's own (without gusts, kept from the previous step's end).
+    let air_lanes = winds.map(|_| air4_on(isa::active(), &x, &r, &w));
     let mut starts = [None::<StepStart>; LANES];
     for (j, &i) in active.iter().enumerate() {
-        starts[j] = Some(sims[i].begin_step(over(j)));
+        let air = air_lanes.as_ref().map(|a| a.lane(j));
+        starts[j] = Some(sims[i].begin_step_in(r_bi[j], wind[j], air, over(j)));
     }
-    let start = |l: usize| starts[if l < n { l } else { 0 }].as_ref().expect("begun");
-    // Lanes beyond the active ones repeat the first (their results are dropped).
-    let state_lane = |l: usize| active[if l < n { l } else { 0 }];
-    let x: [F4; 13] =
-        std::array::from_fn(|c| F4(std::array::from_fn(|l| sims[state_lane(l)].x[c])));
+    let start = |l: usize| starts[src(l)].as_ref().expect("begun");
     let u: [F4; 4] =
         std::array::from_fn(|c| F4(std::array::from_fn(|l| start(l).inputs.to_array()[c])));
-    let w: V3 = std::array::from_fn(|c| F4(std::array::from_fn(|l| start(l).wind[c])));
-    // The rotation and air data each step already formed (as `step_from` uses).
-    let lanes = |f: &dyn Fn(&StepStart) -> f64| F4(std::array::from_fn(|l| f(start(l))));
-    let r: [[F4; 3]; 3] =
-        std::array::from_fn(|i| std::array::from_fn(|j| lanes(&|b| b.r_bi[(i, j)])));
-    let air = Air4 {
-        va: lanes(&|b| b.air.va),
-        alpha: lanes(&|b| b.air.alpha),
-        beta: lanes(&|b| b.air.beta),
-        v_air: std::array::from_fn(|c| lanes(&|b| b.air.v_air[c])),
+    // The air data each step formed (as `step_from` uses).
+    let air = match air_lanes {
+        Some(a) => a,
+        None => {
+            let lanes = |f: &dyn Fn(&StepStart) -> f64| F4(std::array::from_fn(|l| f(start(l))));
+            Air4 {
+                va: lanes(&|b| b.air.va),
+                alpha: lanes(&|b| b.air.alpha),
+                beta: lanes(&|b| b.air.beta),
+                v_air: std::array::from_fn(|c| lanes(&|b| b.air.v_air[c])),
+            }
+        }
     };
     let dynamics: &Dynamics = &sims[active[0]].dynamics;
     let x4 = dynamics.step4_from(&x, &r, &air, &u, &w);

@@ -127,12 +127,7 @@ impl StepEnd {
         std::array::from_fn(|l| StepEnd {
             r_bi: Matrix3::from_fn(|i, j| r[i][j].0[l]),
             kin: kin[l],
-            air: AirData {
-                va: air.va.0[l],
-                alpha: air.alpha.0[l],
-                beta: air.beta.0[l],
-                v_air: Vector3::new(air.v_air[0].0[l], air.v_air[1].0[l], air.v_air[2].0[l]),
-            },
+            air: air.lane(l),
         })
     }
 }
@@ -177,10 +172,52 @@ impl Simulator {
         Ok(*self.last.as_ref().expect("just recorded"))
     }
 
-    /// The part of a step before the dynamics: guidance, wind, autopilot.
+    /// The part of a step before the dynamics: wind ([`Simulator::start_rotation`],
+    /// [`WindModel::sample`](crate::wind::WindModel::sample)), then guidance and autopilot
+    /// ([`Simulator::begin_step_in`]).
     #[inline]
     pub(super) fn begin_step(
         &mut self,
+        override_inputs: Option<&dyn Fn(&Inputs) -> Inputs>,
+    ) -> StepStart {
+        let r_bi = self.start_rotation();
+        let wind = if self.wind.gusts.is_some() {
+            let va = self.steady_airspeed(&r_bi);
+            self.wind.sample(&r_bi, va, self.dynamics.dt())
+        } else {
+            self.wind.steady_ned
+        };
+        self.begin_step_in(r_bi, wind, None, override_inputs)
+    }
+
+    /// The rotation body to NED of the state at the step's start: worked out at the end of
+    /// the previous step for the same state when it was (the cache).
+    #[inline]
+    pub(super) fn start_rotation(&self) -> Matrix3<f64> {
+        match &self.cache {
+            Some(c) => c.r_bi,
+            None => state::rotation_body_to_ned(&self.x),
+        }
+    }
+
+    /// The airspeed in the steady wind alone (`r_bi`: [`Simulator::start_rotation`]), what
+    /// the gust filters need.
+    #[inline]
+    pub(super) fn steady_airspeed(&self, r_bi: &Matrix3<f64>) -> f64 {
+        let uvw = Vector3::new(self.x[state::U], self.x[state::V], self.x[state::W]);
+        (uvw - r_bi.transpose() * self.wind.steady_ned).norm()
+    }
+
+    /// [`Simulator::begin_step`] once the rotation `r_bi` ([`Simulator::start_rotation`])
+    /// and the step's `wind` (NED, the gusts already advanced) are known, and perhaps the
+    /// air data of the state in that wind (`air`, as [`air_data_r`] forms them): guidance,
+    /// (sensors), autopilot, override, (servos).
+    #[inline]
+    pub(super) fn begin_step_in(
+        &mut self,
+        r_bi: Matrix3<f64>,
+        wind: Vector3<f64>,
+        air: Option<AirData>,
         override_inputs: Option<&dyn Fn(&Inputs) -> Inputs>,
     ) -> StepStart {
         let dt = self.dynamics.dt();
@@ -193,25 +230,11 @@ impl Simulator {
         // What depends on the state alone (attitude, course) was worked out at the end of
         // the previous step for the same state; so were the air data in that step's wind,
         // reused when this step's wind is bitwise the same (always, without gusts).
-        let r_bi = match &self.cache {
-            Some(c) => c.r_bi,
-            None => state::rotation_body_to_ned(&self.x),
-        };
-        let uvw = Vector3::new(self.x[state::U], self.x[state::V], self.x[state::W]);
-        let wind = if self.wind.gusts.is_some() {
-            // The gust filters need only the airspeed in the steady wind.
-            let va_steady = (uvw - r_bi.transpose() * self.wind.steady_ned).norm();
-            self.wind.sample(&r_bi, va_steady, dt)
-        } else {
-            self.wind.steady_ned
-        };
+        let air_now = |x: &State| air.unwrap_or_else(|| air_data_r(x, &r_bi, &wind));
         let (kin, air) = match &self.cache {
             Some(c) if same_bits(&c.wind, &wind) => (c.kin, c.air),
-            Some(c) => (c.kin, air_data_r(&self.x, &r_bi, &wind)),
-            None => (
-                Kinematics::of(&self.x, &r_bi),
-                air_data_r(&self.x, &r_bi, &wind),
-            ),
+            Some(c) => (c.kin, air_now(&self.x)),
+            None => (Kinematics::of(&self.x, &r_bi), air_now(&self.x)),
         };
         let m = match &self.sensing {
             Some(s) => s.measured(),
