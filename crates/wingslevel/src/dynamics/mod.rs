@@ -488,13 +488,13 @@ pub fn normalize_quat(x: &mut State) {
 mod tests {
     use super::*;
     use crate::lane::LANES;
+    use crate::lane::isa::Isa;
     use crate::params::Propulsion;
 
     /// The closed loop's four-lane RK4 ([`Dynamics::step4_from`]) forced on every level
     /// this processor has, against [`Dynamics::step_from`] of each aircraft, bit for bit.
     #[test]
     fn step4_from_is_bit_identical_on_every_isa_level() {
-        use crate::lane::isa::Isa;
         let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
         let t = crate::trim(&d, 25.0, 0.0, f64::INFINITY).unwrap();
         let mut xs = [t.state; LANES];
@@ -537,6 +537,49 @@ mod tests {
                         level.name()
                     );
                 }
+            }
+        }
+    }
+
+    /// [`air4_on`] on every level against [`Dynamics::air_data`] of each state bit for bit,
+    /// in winds that reach the small-airspeed branch (alpha, beta forced to 0).
+    #[test]
+    fn air4_on_every_level_is_bit_identical_to_air_data() {
+        let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
+        let xs: [State; LANES] = std::array::from_fn(|l| {
+            let v = Vector3::new(24.0 - 3.0 * l as f64, 1.5 * l as f64 - 2.0, 0.8);
+            state::state_from_euler(
+                Vector3::zeros(),
+                v,
+                0.3 * l as f64 - 0.4,
+                0.05 * l as f64,
+                1.1 * l as f64,
+                Vector3::zeros(),
+            )
+        });
+        let rs: [Matrix3<f64>; LANES] =
+            std::array::from_fn(|l| state::rotation_body_to_ned(&xs[l]));
+        // Lane 3: the wind carries the aircraft along (air-relative speed ~0).
+        let ws: [Vector3<f64>; LANES] = std::array::from_fn(|l| {
+            if l == 3 {
+                rs[l] * Vector3::new(xs[l][state::U], xs[l][state::V], xs[l][state::W])
+            } else {
+                Vector3::new(1.0 - l as f64, 3.0, 0.4 * l as f64)
+            }
+        });
+        let x4: [F4; 13] = std::array::from_fn(|c| F4(std::array::from_fn(|l| xs[l][c])));
+        let r4: [[F4; 3]; 3] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| F4(std::array::from_fn(|l| rs[l][(i, j)])))
+        });
+        let w4: V3 = std::array::from_fn(|c| F4(std::array::from_fn(|l| ws[l][c])));
+        for level in Isa::available() {
+            let got = air4_on(level, &x4, &r4, &w4);
+            for l in 0..LANES {
+                let (g, want) = (got.lane(l), d.air_data(&xs[l], &ws[l]));
+                let bits = |a: &AirData| {
+                    [a.va, a.alpha, a.beta, a.v_air.x, a.v_air.y, a.v_air.z].map(f64::to_bits)
+                };
+                assert_eq!(bits(&g), bits(&want), "{}, lane {l}", level.name());
             }
         }
     }

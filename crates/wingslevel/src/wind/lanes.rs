@@ -119,6 +119,18 @@ impl WindModel {
         va: &[f64],
         dt: f64,
     ) -> Option<[Vector3<f64>; LANES]> {
+        Self::sample_lanes_on(isa::active(), models, r, va, dt)
+    }
+
+    /// [`WindModel::sample_lanes`] on the instruction-set level `isa` (a level the
+    /// processor lacks runs on SSE2); the result does not depend on it.
+    pub(crate) fn sample_lanes_on(
+        isa: Isa,
+        models: &mut [Option<&mut WindModel>],
+        r: &[Matrix3<f64>],
+        va: &[f64],
+        dt: f64,
+    ) -> Option<[Vector3<f64>; LANES]> {
         let n = models.len();
         assert!(n <= LANES && r.len() == n && va.len() == n);
         if n == 0 {
@@ -176,7 +188,7 @@ impl WindModel {
             r: std::array::from_fn(|i| std::array::from_fn(|k| F4::from_fn(|l| r[src(l)][(i, k)]))),
             steady: steady.map(F4),
         };
-        let out = step_lanes_on(isa::active(), &input);
+        let out = step_lanes_on(isa, &input);
         for (j, g) in gusts.iter_mut().take(n).enumerate() {
             let g = g.as_deref_mut().expect("set above");
             g.x_u = out.x_u.lane(j);
@@ -209,10 +221,14 @@ mod tests {
 
     /// Groups stepped in lanes give, step by step and bit for bit, the winds and gust
     /// states of each model sampled alone: low altitude (L_w differs from L_v), medium
-    /// altitude (all L equal), mixed intensities, groups of 2-4, airspeeds that vary.
+    /// altitude (all L equal), mixed intensities, groups of 2-4, airspeeds that vary, on
+    /// every instruction-set level this processor has.
     #[test]
     fn lanes_equal_each_model_alone() {
-        for (agl, n) in [(50.0, 4), (600.0, 4), (150.0, 3), (150.0, 2)] {
+        let levels = Isa::available();
+        assert!(levels.contains(&Isa::Sse2));
+        let cases = [(50.0, 4), (600.0, 4), (150.0, 3), (150.0, 2)];
+        for (level, (agl, n)) in levels.iter().flat_map(|&l| cases.map(|c| (l, c))) {
             let intensities = [
                 GustIntensity::Light,
                 GustIntensity::Moderate,
@@ -229,12 +245,17 @@ mod tests {
                     .map(|j| 22.0 + 4.0 * ((step + j) as f64 * 0.05).sin())
                     .collect();
                 let mut models: Vec<Option<&mut WindModel>> = a.iter_mut().map(Some).collect();
-                let lanes = WindModel::sample_lanes(&mut models, &r, &va, 0.01)
+                let lanes = WindModel::sample_lanes_on(level, &mut models, &r, &va, 0.01)
                     .expect("on the lanes' path");
                 for j in 0..n {
                     let alone = b[j].sample(&r[j], va[j], 0.01);
                     for k in 0..3 {
-                        assert_eq!(lanes[j][k].to_bits(), alone[k].to_bits(), "step {step}");
+                        assert_eq!(
+                            lanes[j][k].to_bits(),
+                            alone[k].to_bits(),
+                            "{}, step {step}",
+                            level.name()
+                        );
                     }
                     let (ga, gb) = (a[j].gusts.as_ref().unwrap(), b[j].gusts.as_ref().unwrap());
                     assert_eq!(ga.x_u.to_bits(), gb.x_u.to_bits());
