@@ -53,7 +53,9 @@ pub fn rk4_lanes_from<L: Lane, const N: usize>(
 /// [`component_loop_fence`]).
 #[inline(always)]
 pub fn rk4_stage<L: Lane, const N: usize>(x: &[L; N], k: &[L; N], h: f64) -> [L; N] {
-    let mut s = *x;
+    // Filled entry by entry from zeros, not from a copy of `x`: the copy of a large array
+    // is a call to memcpy (three per step, 9 % of an AVX2 group step's instructions).
+    let mut s = [L::splat(0.0); N];
     for i in 0..N {
         component_loop_fence::<L>();
         s[i] = x[i] + k[i] * h;
@@ -72,7 +74,7 @@ pub fn rk4_combine<L: Lane, const N: usize>(
     k4: &[L; N],
     dt: f64,
 ) -> [L; N] {
-    let mut n = *x;
+    let mut n = [L::splat(0.0); N];
     for i in 0..N {
         component_loop_fence::<L>();
         n[i] = x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (dt / 6.0);
