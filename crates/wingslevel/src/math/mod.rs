@@ -50,23 +50,34 @@ pub(crate) fn poly<L: Lane, const N: usize>(z: L, c: &[f64; N]) -> L {
     if N % 2 == 1 {
         t[N / 2] = L::splat(c[N - 1]);
     }
-    let mut n = N.div_ceil(2);
-    let mut zp = z * z;
-    // Levels 2 to 4: `t[2i]`, `t[2i+1]` are read before `t[i]` is written, as `2i >= i`.
-    for _ in 0..3 {
-        if n > 1 {
-            for i in 0..n / 2 {
-                component_loop_fence::<L>();
-                t[i] = t[2 * i] + t[2 * i + 1] * zp;
-            }
-            if n % 2 == 1 {
-                t[n / 2] = t[n - 1];
-            }
-            n = n.div_ceil(2);
-            zp = zp * zp;
+    // Levels 2 to 4, written out with their sizes as constants (a loop over the levels
+    // kept `n` a run-time value: the compiler left it rolled, ~60 scalar instructions of
+    // loop control per call in the AVX2 group step).
+    let n1 = const { N.div_ceil(2) };
+    let n2 = const { N.div_ceil(4) };
+    let n3 = const { N.div_ceil(8) };
+    let z2 = z * z;
+    estrin_level(&mut t, n1, z2);
+    let z4 = z2 * z2;
+    estrin_level(&mut t, n2, z4);
+    estrin_level(&mut t, n3, z4 * z4);
+    t[0]
+}
+
+/// One level of [`poly`]'s scheme on the `n` partial sums in `t` (nothing when `n` is 1):
+/// `t[i] = t[2i] + t[2i+1] zp`, the odd last one carried. `t[2i]`, `t[2i+1]` are read
+/// before `t[i]` is written, as `2i >= i`.
+#[inline(always)]
+fn estrin_level<L: Lane>(t: &mut [L; 16], n: usize, zp: L) {
+    if n > 1 {
+        for i in 0..n / 2 {
+            component_loop_fence::<L>();
+            t[i] = t[2 * i] + t[2 * i + 1] * zp;
+        }
+        if n % 2 == 1 {
+            t[n / 2] = t[n - 1];
         }
     }
-    t[0]
 }
 
 /// Sine and cosine, lane by lane (libm; see the module docs).
