@@ -49,17 +49,35 @@ pub fn rk4_lanes_from<L: Lane, const N: usize>(
     rk4_combine(x, &k1, &k2, &k3, &k4, dt)
 }
 
+/// `$body` for each `$i` in `0..$n` (`$n` a constant of at most 16), written out as
+/// straight-line code with [`component_loop_fence`] before each: a loop over the entries
+/// with the fence in it is not unrolled by the compiler (its loop control was ~40 % of the
+/// instructions of RK4's stage and combination loops in the AVX2 group step), and a loop
+/// without the fence is vectorised across entries under AVX-512.
+macro_rules! each_entry {
+    ($n:expr, $lane:ty, |$i:ident| $body:expr) => {
+        each_entry!(@ $n, $lane, $i, $body; 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15)
+    };
+    (@ $n:expr, $lane:ty, $i:ident, $body:expr; $($k:literal)*) => {
+        $(
+            if $k < $n {
+                let $i: usize = $k;
+                component_loop_fence::<$lane>();
+                $body;
+            }
+        )*
+    };
+}
+
 /// The RK4 stage point `x + k h`, entry by entry (lanes packed per entry:
 /// [`component_loop_fence`]).
 #[inline(always)]
 pub fn rk4_stage<L: Lane, const N: usize>(x: &[L; N], k: &[L; N], h: f64) -> [L; N] {
+    const { assert!(N <= 16, "rk4_stage: at most 16 entries") };
     // Filled entry by entry from zeros, not from a copy of `x`: the copy of a large array
     // is a call to memcpy (three per step, 9 % of an AVX2 group step's instructions).
     let mut s = [L::splat(0.0); N];
-    for i in 0..N {
-        component_loop_fence::<L>();
-        s[i] = x[i] + k[i] * h;
-    }
+    each_entry!(N, L, |i| s[i] = x[i] + k[i] * h);
     s
 }
 
@@ -74,11 +92,10 @@ pub fn rk4_combine<L: Lane, const N: usize>(
     k4: &[L; N],
     dt: f64,
 ) -> [L; N] {
+    const { assert!(N <= 16, "rk4_combine: at most 16 entries") };
     let mut n = [L::splat(0.0); N];
-    for i in 0..N {
-        component_loop_fence::<L>();
-        n[i] = x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (dt / 6.0);
-    }
+    each_entry!(N, L, |i| n[i] =
+        x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (dt / 6.0));
     n
 }
 
