@@ -75,7 +75,8 @@ macro_rules! each_entry {
 pub fn rk4_stage<L: Lane, const N: usize>(x: &[L; N], k: &[L; N], h: f64) -> [L; N] {
     const { assert!(N <= 16, "rk4_stage: at most 16 entries") };
     // Filled entry by entry from zeros, not from a copy of `x`: the copy of a large array
-    // is a call to memcpy (three per step, 9 % of an AVX2 group step's instructions).
+    // is a call to memcpy (with the combination's, four per step: 5 % of the instructions
+    // of an AVX2 group step).
     let mut s = [L::splat(0.0); N];
     each_entry!(N, L, |i| s[i] = x[i] + k[i] * h);
     s
