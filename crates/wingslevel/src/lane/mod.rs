@@ -257,7 +257,10 @@ impl Lane for f64 {
 /// empty statement here leaves the loop to the SLP vectoriser, which packs the lanes of
 /// each component into one register as intended. The statement has no instructions and
 /// no operands and touches no memory, stack or flags, so values stay in registers across
-/// it; it does not change any result.
+/// it; it does not change any result. The compiler does not unroll a loop that holds it,
+/// though (measured: RK4's 13-entry loops kept their loop control and their arrays in
+/// memory), so short loops of fixed length are better written out with the fence before
+/// each entry, as RK4's stage and combination are (`integrate::each_entry!`).
 #[inline(always)]
 pub fn component_loop_fence<L: Lane>() {
     #[cfg(any(target_arch = "x86_64", target_arch = "x86", target_arch = "aarch64"))]
