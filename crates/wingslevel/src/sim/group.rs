@@ -62,11 +62,12 @@ pub fn step_group(
     if n < 2 || !share_lanes {
         for (j, &i) in active.iter().enumerate() {
             let s = &mut *sims[i];
-            let b = s.begin_step(over(j));
+            let mut start = None;
+            let b = s.begin_step(&mut start, over(j));
             let next = s
                 .dynamics
                 .step_from(&s.x, &b.r_bi, &b.air, &b.inputs, &b.wind);
-            results[j] = s.end_step(&b, next);
+            results[j] = s.end_step(b, next);
         }
         return results;
     }
@@ -112,7 +113,8 @@ pub fn step_group(
     let mut starts = [None::<StepStart>; LANES];
     for (j, &i) in active.iter().enumerate() {
         let air = air_lanes.as_ref().map(|a| a.lane(j));
-        starts[j] = Some(sims[i].begin_step_in(r_bi[j], wind[j], air, over(j)));
+        // Written in place (returned by value, each start was copied twice, ~0.5 kB).
+        sims[i].begin_step_in(&mut starts[j], r_bi[j], wind[j], air, over(j));
     }
     let start = |l: usize| starts[src(l)].as_ref().expect("begun");
     let u: [F4; 4] =

@@ -174,12 +174,14 @@ impl Simulator {
 
     /// The part of a step before the dynamics: wind ([`Simulator::start_rotation`],
     /// [`WindModel::sample`](crate::wind::WindModel::sample)), then guidance and autopilot
-    /// ([`Simulator::begin_step_in`]).
+    /// ([`Simulator::begin_step_in`]), written into `slot` (a value of ~0.5 kB: returned by
+    /// value it was copied twice per step).
     #[inline]
-    pub(super) fn begin_step(
+    pub(super) fn begin_step<'s>(
         &mut self,
+        slot: &'s mut Option<StepStart>,
         override_inputs: Option<&dyn Fn(&Inputs) -> Inputs>,
-    ) -> StepStart {
+    ) -> &'s StepStart {
         let r_bi = self.start_rotation();
         let wind = if self.wind.gusts.is_some() {
             let va = self.steady_airspeed(&r_bi);
@@ -187,7 +189,7 @@ impl Simulator {
         } else {
             self.wind.steady_ned
         };
-        self.begin_step_in(r_bi, wind, None, override_inputs)
+        self.begin_step_in(slot, r_bi, wind, None, override_inputs)
     }
 
     /// The rotation body to NED of the state at the step's start: worked out at the end of
@@ -211,15 +213,17 @@ impl Simulator {
     /// [`Simulator::begin_step`] once the rotation `r_bi` ([`Simulator::start_rotation`])
     /// and the step's `wind` (NED, the gusts already advanced) are known, and perhaps the
     /// air data of the state in that wind (`air`, as [`air_data_r`] forms them): guidance,
-    /// (sensors), autopilot, override, (servos).
+    /// (sensors), autopilot, override, (servos); written into `slot`, as
+    /// [`Simulator::begin_step`].
     #[inline]
-    pub(super) fn begin_step_in(
+    pub(super) fn begin_step_in<'s>(
         &mut self,
+        slot: &'s mut Option<StepStart>,
         r_bi: Matrix3<f64>,
         wind: Vector3<f64>,
         air: Option<AirData>,
         override_inputs: Option<&dyn Fn(&Inputs) -> Inputs>,
-    ) -> StepStart {
+    ) -> &'s StepStart {
         let dt = self.dynamics.dt();
         // With sensors, the guidance and the autopilot read the estimate.
         let pos = match &self.sensing {
@@ -255,14 +259,14 @@ impl Simulator {
             Some(a) => a.apply(&inputs),
             None => inputs,
         };
-        StepStart {
+        slot.insert(StepStart {
             cmd,
             r_bi,
             wind,
             air,
             out,
             inputs,
-        }
+        })
     }
 
     /// The part of a step after the dynamics (`next`, the state at its end): errors,
