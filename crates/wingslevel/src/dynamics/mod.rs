@@ -18,6 +18,7 @@ use crate::params::AircraftParams;
 use crate::state::{self, Inputs, State};
 use nalgebra::{Matrix3, Vector3};
 use rigid_body::RigidBody;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Force and moment in body axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,7 +62,12 @@ pub struct Dynamics {
     weight: f64,
     ar: f64,
     dt: f64,
+    /// Identity of this construction, shared by its clones ([`Dynamics::same_model`]).
+    model_id: u64,
 }
+
+/// The identity the next [`Dynamics::new`] takes.
+static NEXT_MODEL_ID: AtomicU64 = AtomicU64::new(0);
 
 impl Dynamics {
     /// A model of the (validated) aircraft `params` stepped with `dt` seconds, in
@@ -88,7 +94,18 @@ impl Dynamics {
             weight,
             ar,
             dt,
+            model_id: NEXT_MODEL_ID.fetch_add(1, Ordering::Relaxed),
         })
+    }
+
+    /// Whether `other` is the same model: the same parameter set and step, so that the two
+    /// can be stepped in lanes together. Immediate for clones of one model (a model never
+    /// changes after [`Dynamics::new`], and clones share its identity); other models are
+    /// compared parameter by parameter. The vector environments, whose models are clones
+    /// of one, ask this at every step.
+    #[inline]
+    pub fn same_model(&self, other: &Dynamics) -> bool {
+        self.model_id == other.model_id || (self.dt == other.dt && self.params == other.params)
     }
 
     /// The parameter set.
@@ -588,6 +605,20 @@ mod tests {
     /// that reach every branch: deep stall and reversed flow (the blend's fallback at
     /// M = 150), near-zero airspeed (alpha, beta forced to 0; sin/cos fallback),
     /// hovering in a matching wind, both propulsion models.
+    #[test]
+    fn same_model_for_clones_and_equal_models_only() {
+        let a = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
+        assert!(a.same_model(&a.clone()));
+        // Built separately from the same parameters and step: compared and found equal.
+        assert!(a.same_model(&Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap()));
+        assert!(!a.same_model(&Dynamics::new(AircraftParams::aerosonde(), 0.02).unwrap()));
+        let mut p = AircraftParams::aerosonde();
+        p.mass.m *= 1.01;
+        assert!(!a.same_model(&Dynamics::new(p, 0.01).unwrap()));
+        let weak = AircraftParams::aerosonde_weak_sideforce();
+        assert!(!a.same_model(&Dynamics::new(weak, 0.01).unwrap()));
+    }
+
     #[test]
     fn step4_lanes_are_bit_identical_to_step() {
         let mut s: u64 = 0x9e37_79b9_7f4a_7c15;

@@ -31,9 +31,7 @@ pub type InputOverride<'a> = Option<&'a dyn Fn(&Inputs) -> Inputs>;
 /// dynamics can share lanes in [`step_group`].
 pub fn same_aircraft(sims: &[&mut Simulator]) -> bool {
     match sims.first() {
-        Some(s0) => sims.iter().all(|s| {
-            s.dynamics.dt() == s0.dynamics.dt() && s.dynamics.params() == s0.dynamics.params()
-        }),
+        Some(s0) => sims.iter().all(|s| s.dynamics.same_model(&s0.dynamics)),
         None => true,
     }
 }
