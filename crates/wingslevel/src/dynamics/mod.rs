@@ -601,10 +601,6 @@ mod tests {
         }
     }
 
-    /// Lanes of [`Dynamics::step_lanes`] against [`Dynamics::step`] bit for bit, over states
-    /// that reach every branch: deep stall and reversed flow (the blend's fallback at
-    /// M = 150), near-zero airspeed (alpha, beta forced to 0; sin/cos fallback),
-    /// hovering in a matching wind, both propulsion models.
     #[test]
     fn same_model_for_clones_and_equal_models_only() {
         let a = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
@@ -619,6 +615,10 @@ mod tests {
         assert!(!a.same_model(&Dynamics::new(weak, 0.01).unwrap()));
     }
 
+    /// Lanes of [`Dynamics::step_lanes`] against [`Dynamics::step`] bit for bit, over states
+    /// that reach every branch: deep stall and reversed flow (the blend's fallback at
+    /// M = 150), near-zero airspeed (alpha, beta forced to 0; sin/cos fallback),
+    /// hovering in a matching wind, both propulsion models.
     #[test]
     fn step4_lanes_are_bit_identical_to_step() {
         let mut s: u64 = 0x9e37_79b9_7f4a_7c15;
