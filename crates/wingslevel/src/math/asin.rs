@@ -43,7 +43,7 @@ pub fn asin<L: Lane>(x: L) -> L {
     let r = r.copysign(x);
     let out = !a.le(L::splat(1.0));
     if L::any(out) {
-        L::select(out, x.map_where(out, f64::asin), r)
+        L::select(out, super::libm_where(x, out, f64::asin), r)
     } else {
         r
     }

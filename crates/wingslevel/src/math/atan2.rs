@@ -88,7 +88,7 @@ pub fn atan2<L: Lane>(y: L, x: L) -> L {
     let r = r.copysign(y);
     let out = !(d.gt(zero) & d.lt(L::splat(f64::INFINITY))) | !n.ge(zero);
     if L::any(out) {
-        L::select(out, y.zip(x, f64::atan2), r)
+        super::libm_where2(y, x, out, r, f64::atan2)
     } else {
         r
     }

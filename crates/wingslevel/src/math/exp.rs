@@ -46,7 +46,7 @@ pub fn exp<L: Lane>(x: L) -> L {
     let scaled = L::from_bits(L::add_shl52(y.to_bits(), kd.to_bits()));
     let out = !(x.ge(L::splat(EXP_MIN)) & x.le(L::splat(EXP_MAX)));
     if L::any(out) {
-        L::select(out, x.map_where(out, f64::exp), scaled)
+        L::select(out, super::libm_where(x, out, f64::exp), scaled)
     } else {
         scaled
     }

@@ -30,6 +30,24 @@ pub use exp::{EXP_MAX, EXP_MIN, exp};
 
 use crate::lane::{Lane, component_loop_fence};
 
+/// libm's `f` in the lanes `m` of `x`, the others kept: the kernels' way out of their
+/// domain. Out of line and cold on purpose: inlined, the `f64` kernels turned the guarded
+/// call into an unconditional one (LLVM treats `exp` as a speculatable intrinsic and
+/// replaced the branch by a select), which cost the scalar step four libm `exp` calls
+/// (~200 instructions) per step.
+#[cold]
+#[inline(never)]
+pub(crate) fn libm_where<L: Lane>(x: L, m: L::Mask, f: fn(f64) -> f64) -> L {
+    x.map_where(m, f)
+}
+
+/// [`libm_where`] of a function of two arguments (`f(y, x)` in the lanes `m`, else `r`).
+#[cold]
+#[inline(never)]
+pub(crate) fn libm_where2<L: Lane>(y: L, x: L, m: L::Mask, r: L, f: fn(f64, f64) -> f64) -> L {
+    L::select(m, y.zip(x, f), r)
+}
+
 /// `c[0] + c[1] z + c[2] z^2 + ...`, by Estrin's scheme: neighbouring terms are paired,
 /// `c[2i] + c[2i+1] z`, then the pairs with `z^2`, then those with `z^4`, and so on, so
 /// the dependency chain is `log2(N)` multiply-adds deep instead of Horner's `N - 1`. The
