@@ -133,7 +133,7 @@ pub fn step_group(
     let dynamics: &Dynamics = &sims[active[0]].dynamics;
     let x4 = dynamics.step4_from(&x, &r, &air, &u, &w);
     // The end-of-step rotation, kinematics and air data, in lanes too.
-    let ends = StepEnd::of4(&x4, &w);
+    let ends = StepEnd::of4_on(isa::active(), &x4, &w);
     for (j, &i) in active.iter().enumerate() {
         let next = State::from_fn(|c, _| x4[c].0[j]);
         let b = starts[j].as_ref().expect("begun");

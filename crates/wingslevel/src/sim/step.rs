@@ -6,10 +6,13 @@ use super::group::step_group;
 use super::record::{StepRecord, kind_code};
 use super::simulator::Simulator;
 use crate::autopilot::{ApOutput, Measured};
+use crate::dynamics::aero::VA_MIN;
 use crate::dynamics::{AirData, air4, rotation4};
 use crate::error::{Error, Result};
 use crate::guidance::PathCommand;
+use crate::lane::isa::Isa;
 use crate::lane::{F4, LANES, V3, mat_vec};
+use crate::math;
 use crate::state::{self, Inputs, State};
 use nalgebra::{Matrix3, Vector3};
 
@@ -108,19 +111,108 @@ pub(super) struct StepEnd {
 }
 
 impl StepEnd {
-    /// As [`Simulator::end_step`] forms them for the state `x` in `wind`.
+    /// As [`Simulator::end_step`] forms them for the state `x` in `wind`: the rotation,
+    /// then [`Kinematics::of`] and [`air_data_r`], bit for bit, with their four arc
+    /// tangents (roll, yaw, course, angle of attack) in the four lanes of one [`F4`] call
+    /// and their two arc sines (pitch, sideslip) in one more, compiled for `isa` when the
+    /// processor has it (AVX2 registers hold the four lanes), else for the SSE2 baseline.
+    /// Every lane runs the `f64` kernel's operations in the same order, so each angle has
+    /// the bits of the scalar call; one aircraft's step end costs about what four took in
+    /// lanes before.
+    pub(super) fn of_on(isa: Isa, x: &State, wind: &Vector3<f64>) -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[target_feature(enable = "avx2")]
+            fn avx2(x: &State, wind: &Vector3<f64>) -> StepEnd {
+                StepEnd::of_packed(x, wind)
+            }
+            if isa >= Isa::Avx2 && Isa::Avx2.is_available() {
+                // SAFETY: the processor has AVX2 (checked just above).
+                return unsafe { avx2(x, wind) };
+            }
+        }
+        let _ = isa;
+        Self::of_packed(x, wind)
+    }
+
+    /// [`StepEnd::of_on`] on the active level.
     #[inline]
     pub(super) fn of(x: &State, wind: &Vector3<f64>) -> Self {
+        Self::of_on(crate::lane::isa::active(), x, wind)
+    }
+
+    /// [`StepEnd::of_on`] on the level it was compiled for.
+    #[inline(always)]
+    fn of_packed(x: &State, wind: &Vector3<f64>) -> Self {
+        use state::{E0, E1, E2, E3};
         let r_bi = state::rotation_body_to_ned(x);
-        let air = air_data_r(x, &r_bi, wind);
-        let kin = Kinematics::of(x, &r_bi);
-        StepEnd { r_bi, kin, air }
+        // The arguments of `euler_from_quat_lanes`, `course_of` and
+        // `AirLanes::from_body_air_velocity`, formed as they form them.
+        let n = (x[E0] * x[E0] + x[E1] * x[E1] + x[E2] * x[E2] + x[E3] * x[E3]).sqrt();
+        let (e0, e1, e2, e3) = (x[E0] / n, x[E1] / n, x[E2] / n, x[E3] / n);
+        let uvw = Vector3::new(x[state::U], x[state::V], x[state::W]);
+        let v = r_bi * uvw;
+        let v_air = uvw - r_bi.transpose() * wind;
+        let va = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
+        let y = F4([
+            (e0 * e1 + e2 * e3) * 2.0,
+            (e0 * e3 + e1 * e2) * 2.0,
+            v.y,
+            v_air[2],
+        ]);
+        let xs = F4([
+            e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2,
+            e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3,
+            v.x,
+            v_air[0],
+        ]);
+        let [phi, psi, chi, alpha] = math::atan2(y, xs).0;
+        let sine = ((e0 * e2 - e1 * e3) * 2.0).clamp(-1.0, 1.0);
+        let sb = (v_air[1] / va).clamp(-1.0, 1.0);
+        let [theta, beta, ..] = math::asin(F4([sine, sb, sine, sb])).0;
+        let slow = va < VA_MIN;
+        StepEnd {
+            r_bi,
+            kin: Kinematics {
+                phi,
+                theta,
+                psi,
+                chi,
+                vg: (v.x * v.x + v.y * v.y).sqrt(),
+            },
+            air: AirData {
+                va,
+                alpha: if slow { 0.0 } else { alpha },
+                beta: if slow { 0.0 } else { beta },
+                v_air,
+            },
+        }
     }
 
     /// [`StepEnd::of`] for four states (lanes of `x`) in four winds (lanes of `wind`), lane
-    /// by lane: every lane is bit-identical to [`StepEnd::of`] of that lane alone.
-    #[inline]
-    pub(super) fn of4(x: &[F4; 13], wind: &V3) -> [Self; LANES] {
+    /// by lane: every lane is bit-identical to [`StepEnd::of`] of that lane alone. Compiled
+    /// for `isa` when the processor has it (AVX2 registers hold the four lanes), else for
+    /// the SSE2 baseline, as [`air4_on`](crate::dynamics::air4_on); bit-identical across
+    /// levels.
+    pub(super) fn of4_on(isa: Isa, x: &[F4; 13], wind: &V3) -> [Self; LANES] {
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[target_feature(enable = "avx2")]
+            fn avx2(x: &[F4; 13], wind: &V3) -> [StepEnd; LANES] {
+                StepEnd::of4(x, wind)
+            }
+            if isa >= Isa::Avx2 && Isa::Avx2.is_available() {
+                // SAFETY: the processor has AVX2 (checked just above).
+                return unsafe { avx2(x, wind) };
+            }
+        }
+        let _ = isa;
+        Self::of4(x, wind)
+    }
+
+    /// [`StepEnd::of4_on`] on the level it was compiled for.
+    #[inline(always)]
+    fn of4(x: &[F4; 13], wind: &V3) -> [Self; LANES] {
         let r = rotation4(x);
         let air = air4(x, &r, wind);
         let kin = kinematics4(x, &r);

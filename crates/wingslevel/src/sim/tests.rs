@@ -6,7 +6,7 @@ use super::history::History;
 use super::run_loop::RunEnd;
 use super::simulator::Simulator;
 use super::start::start_state;
-use super::step::StepEnd;
+use super::step::{Kinematics, StepEnd, air_data_r};
 use crate::lane::{F4, LANES, V3};
 use crate::sensors::SensorSuite;
 use crate::state;
@@ -90,7 +90,8 @@ mod single_and_batch {
         assert_eq!(ic, bc.len());
     }
 
-    /// [`StepEnd::of4`] against [`StepEnd::of`] bit for bit: states near trim and anywhere
+    /// [`StepEnd::of4_on`] on every level against [`StepEnd::of`] bit for bit: states near
+    /// trim and anywhere
     /// (incl. near-vertical attitudes, where the pitch clamp acts, and the air moving with
     /// the aircraft, below `VA_MIN`), unnormalised quaternions, random winds.
     #[test]
@@ -134,39 +135,40 @@ mod single_and_batch {
             }
             let x4: [F4; 13] = std::array::from_fn(|c| F4(std::array::from_fn(|l| xs[l][c])));
             let w4: V3 = std::array::from_fn(|c| F4(std::array::from_fn(|l| ws[l][c])));
-            let got = StepEnd::of4(&x4, &w4);
-            for l in 0..LANES {
-                let want = StepEnd::of(&xs[l], &ws[l]);
-                let g = &got[l];
-                let a = [
-                    g.kin.phi,
-                    g.kin.theta,
-                    g.kin.psi,
-                    g.kin.chi,
-                    g.kin.vg,
-                    g.air.va,
-                    g.air.alpha,
-                    g.air.beta,
-                ];
-                let b = [
-                    want.kin.phi,
-                    want.kin.theta,
-                    want.kin.psi,
-                    want.kin.chi,
-                    want.kin.vg,
-                    want.air.va,
-                    want.air.alpha,
-                    want.air.beta,
-                ];
-                let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(&a), bits(&b), "case {case}, lane {l}");
-                assert_eq!(bits(g.r_bi.as_slice()), bits(want.r_bi.as_slice()));
-                assert_eq!(
-                    bits(g.air.v_air.as_slice()),
-                    bits(want.air.v_air.as_slice())
-                );
-                clamped += usize::from(want.kin.theta.abs() == std::f64::consts::FRAC_PI_2);
-                slow += usize::from(want.air.va < crate::dynamics::aero::VA_MIN);
+            let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+            let angles = |e: &StepEnd| {
+                bits(&[
+                    e.kin.phi,
+                    e.kin.theta,
+                    e.kin.psi,
+                    e.kin.chi,
+                    e.kin.vg,
+                    e.air.va,
+                    e.air.alpha,
+                    e.air.beta,
+                ])
+            };
+            for level in crate::lane::isa::Isa::available() {
+                let got = StepEnd::of4_on(level, &x4, &w4);
+                for l in 0..LANES {
+                    // The scalar functions one by one: the reference of both packed forms.
+                    let r_bi = state::rotation_body_to_ned(&xs[l]);
+                    let want = StepEnd {
+                        r_bi,
+                        kin: Kinematics::of(&xs[l], &r_bi),
+                        air: air_data_r(&xs[l], &r_bi, &ws[l]),
+                    };
+                    for g in [&got[l], &StepEnd::of_on(level, &xs[l], &ws[l])] {
+                        assert_eq!(angles(g), angles(&want), "case {case}, lane {l}, {level:?}");
+                        assert_eq!(bits(g.r_bi.as_slice()), bits(want.r_bi.as_slice()));
+                        assert_eq!(
+                            bits(g.air.v_air.as_slice()),
+                            bits(want.air.v_air.as_slice())
+                        );
+                    }
+                    clamped += usize::from(want.kin.theta.abs() == std::f64::consts::FRAC_PI_2);
+                    slow += usize::from(want.air.va < crate::dynamics::aero::VA_MIN);
+                }
             }
         }
         assert!(clamped > 50 && slow > 50, "{clamped} clamped, {slow} slow");
