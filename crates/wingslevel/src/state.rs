@@ -154,18 +154,44 @@ pub fn euler_from_quat(e: [f64; 4]) -> (f64, f64, f64) {
 /// [`euler_from_quat`] lane by lane: `e[k]` holds quaternion entry `k` of each lane.
 #[inline(always)]
 pub fn euler_from_quat_lanes<L: Lane>(e: [L; 4]) -> (L, L, L) {
-    let n = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3]).sqrt();
-    let (e0, e1, e2, e3) = (e[0] / n, e[1] / n, e[2] / n, e[3] / n);
-    let phi = math::atan2(
-        (e0 * e1 + e2 * e3) * 2.0,
-        e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2,
-    );
-    let theta = math::asin(((e0 * e2 - e1 * e3) * 2.0).clamp(-1.0, 1.0));
-    let psi = math::atan2(
-        (e0 * e3 + e1 * e2) * 2.0,
-        e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3,
-    );
+    let a = EulerArguments::of(e);
+    let phi = math::atan2(a.phi.0, a.phi.1);
+    let theta = math::asin(a.sin_theta);
+    let psi = math::atan2(a.psi.0, a.psi.1);
     (phi, theta, psi)
+}
+
+/// The kernels' arguments of [`euler_from_quat_lanes`], for callers that evaluate the
+/// kernels together with others in lanes: roll `atan2(phi.0, phi.1)`, pitch
+/// `asin(sin_theta)`, yaw `atan2(psi.0, psi.1)`.
+#[derive(Debug, Clone, Copy)]
+pub struct EulerArguments<L> {
+    /// `(y, x)` of the roll angle's arc tangent.
+    pub phi: (L, L),
+    /// The sine of the pitch angle, clamped to [-1, 1].
+    pub sin_theta: L,
+    /// `(y, x)` of the yaw angle's arc tangent.
+    pub psi: (L, L),
+}
+
+impl<L: Lane> EulerArguments<L> {
+    /// The arguments for the quaternion `e` (normalised first).
+    #[inline(always)]
+    pub fn of(e: [L; 4]) -> Self {
+        let n = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3]).sqrt();
+        let (e0, e1, e2, e3) = (e[0] / n, e[1] / n, e[2] / n, e[3] / n);
+        EulerArguments {
+            phi: (
+                (e0 * e1 + e2 * e3) * 2.0,
+                e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2,
+            ),
+            sin_theta: ((e0 * e2 - e1 * e3) * 2.0).clamp(-1.0, 1.0),
+            psi: (
+                (e0 * e3 + e1 * e2) * 2.0,
+                e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3,
+            ),
+        }
+    }
 }
 
 /// Course over ground `atan2(v_e, v_n)` of the NED velocity `(v_n, v_e)`, with the

@@ -52,11 +52,32 @@ impl<L: Lane> AirLanes<L> {
     /// zero (a NaN airspeed is not).
     #[inline(always)]
     pub fn from_body_air_velocity(v_air: Vec3<L>) -> Self {
-        let va = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
+        let va = Self::airspeed(&v_air);
+        let alpha = v_air[2].atan2(v_air[0]);
+        let beta = Self::sideslip_sine(&v_air, va).asin();
+        Self::from_angles(v_air, va, alpha, beta)
+    }
+
+    /// The airspeed `|v_air|` of [`AirLanes::from_body_air_velocity`].
+    #[inline(always)]
+    pub fn airspeed(v_air: &Vec3<L>) -> L {
+        (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt()
+    }
+
+    /// The sine of the sideslip, `v_r / va` clamped to [-1, 1]: the arc sine's argument in
+    /// [`AirLanes::from_body_air_velocity`].
+    #[inline(always)]
+    pub fn sideslip_sine(v_air: &Vec3<L>, va: L) -> L {
+        (v_air[1] / va).clamp(-1.0, 1.0)
+    }
+
+    /// [`AirLanes::from_body_air_velocity`] once its kernels are evaluated: `alpha` =
+    /// `atan2(w_r, u_r)`, `beta` = `asin` of [`AirLanes::sideslip_sine`] (both replaced by
+    /// zero below [`VA_MIN`]), for callers that evaluate the kernels with others in lanes.
+    #[inline(always)]
+    pub fn from_angles(v_air: Vec3<L>, va: L, alpha: L, beta: L) -> Self {
         let slow = va.lt(L::splat(VA_MIN));
         let zero = L::splat(0.0);
-        let alpha = v_air[2].atan2(v_air[0]);
-        let beta = (v_air[1] / va).clamp(-1.0, 1.0).asin();
         AirLanes {
             va,
             alpha: L::select(slow, zero, alpha),

@@ -6,14 +6,14 @@ use super::group::step_group;
 use super::record::{StepRecord, kind_code};
 use super::simulator::Simulator;
 use crate::autopilot::{ApOutput, Measured};
-use crate::dynamics::aero::VA_MIN;
+use crate::dynamics::aero::AirLanes;
 use crate::dynamics::{AirData, air4, rotation4};
 use crate::error::{Error, Result};
 use crate::guidance::PathCommand;
 use crate::lane::isa::Isa;
 use crate::lane::{F4, LANES, V3, mat_vec};
 use crate::math;
-use crate::state::{self, Inputs, State};
+use crate::state::{self, EulerArguments, Inputs, State};
 use nalgebra::{Matrix3, Vector3};
 
 /// What the end of a step knows about the new state, for the next step: the attitude and
@@ -146,31 +146,19 @@ impl StepEnd {
     fn of_packed(x: &State, wind: &Vector3<f64>) -> Self {
         use state::{E0, E1, E2, E3};
         let r_bi = state::rotation_body_to_ned(x);
-        // The arguments of `euler_from_quat_lanes`, `course_of` and
-        // `AirLanes::from_body_air_velocity`, formed as they form them.
-        let n = (x[E0] * x[E0] + x[E1] * x[E1] + x[E2] * x[E2] + x[E3] * x[E3]).sqrt();
-        let (e0, e1, e2, e3) = (x[E0] / n, x[E1] / n, x[E2] / n, x[E3] / n);
         let uvw = Vector3::new(x[state::U], x[state::V], x[state::W]);
         let v = r_bi * uvw;
         let v_air = uvw - r_bi.transpose() * wind;
-        let va = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
-        let y = F4([
-            (e0 * e1 + e2 * e3) * 2.0,
-            (e0 * e3 + e1 * e2) * 2.0,
-            v.y,
-            v_air[2],
-        ]);
-        let xs = F4([
-            e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2,
-            e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3,
-            v.x,
-            v_air[0],
-        ]);
+        let v_air = [v_air.x, v_air.y, v_air.z];
+        let va = AirLanes::airspeed(&v_air);
+        let e = EulerArguments::of([x[E0], x[E1], x[E2], x[E3]]);
+        // The arc tangents of roll, yaw, course (`course_of`) and angle of attack; the arc
+        // sines of pitch and sideslip (lanes 2 and 3 repeat them).
+        let y = F4([e.phi.0, e.psi.0, v.y, v_air[2]]);
+        let xs = F4([e.phi.1, e.psi.1, v.x, v_air[0]]);
         let [phi, psi, chi, alpha] = math::atan2(y, xs).0;
-        let sine = ((e0 * e2 - e1 * e3) * 2.0).clamp(-1.0, 1.0);
-        let sb = (v_air[1] / va).clamp(-1.0, 1.0);
-        let [theta, beta, ..] = math::asin(F4([sine, sb, sine, sb])).0;
-        let slow = va < VA_MIN;
+        let sb = AirLanes::sideslip_sine(&v_air, va);
+        let [theta, beta, ..] = math::asin(F4([e.sin_theta, sb, e.sin_theta, sb])).0;
         StepEnd {
             r_bi,
             kin: Kinematics {
@@ -180,12 +168,7 @@ impl StepEnd {
                 chi,
                 vg: (v.x * v.x + v.y * v.y).sqrt(),
             },
-            air: AirData {
-                va,
-                alpha: if slow { 0.0 } else { alpha },
-                beta: if slow { 0.0 } else { beta },
-                v_air,
-            },
+            air: AirLanes::from_angles(v_air, va, alpha, beta).into(),
         }
     }
 
