@@ -122,7 +122,10 @@ class FlightResult:
             self.est_position = self.state[:, :3]
             self.est_va = self.va
             self.est_beta = self.beta
-            self.beta_est = np.angle(np.exp(1j * (self.chi - self.euler[:, 2])))
+            if self.beta_est is None:
+                # Only for a result built by hand: the simulator's results carry the
+                # column, computed in Rust (``wrap_pi(chi - psi)``, as with sensors).
+                self.beta_est = np.angle(np.exp(1j * (self.chi - self.euler[:, 2])))
             self.est_lateral_error = self.lateral_error
 
     def __repr__(self) -> str:
@@ -843,8 +846,9 @@ def _run_batch(
             c.aircraft_name,
             list(names),
             list(s._segments),
+            beta_est=beta_est,
         )
-        for (cols, end, names), c, s in zip(out, cores, simulators, strict=True)
+        for (cols, end, names, beta_est), c, s in zip(out, cores, simulators, strict=True)
     ]
 
 
@@ -863,21 +867,25 @@ _COLUMNS = HISTORY_COLUMNS
 
 def _unstack(
     out: dict[str, Any] | list[dict[str, Any]],
-) -> list[tuple[tuple[Any, ...], str, list[str]]]:
-    """``(columns, end, command_names)`` per flight from ``_core.run_batch_stacked``.
+) -> list[tuple[tuple[Any, ...], str, list[str], Any]]:
+    """``(columns, end, command_names, beta_est)`` per flight from
+    ``_core.run_batch_stacked``.
 
     Stacked columns are cut into views per flight (no copies): flight ``i`` owns rows
     ``offsets[i]:offsets[i + 1]`` of each column (its views keep the whole column alive).
     Long histories come as per-flight dicts (as from ``_core.run_batch``) instead.
     """
     if isinstance(out, list):
-        return [(tuple(d[k] for k in _COLUMNS), d["end"], d["command_names"]) for d in out]
+        return [
+            (tuple(d[k] for k in _COLUMNS), d["end"], d["command_names"], d["beta_est"])
+            for d in out
+        ]
     offsets: list[int] = out["offsets"]
     ends: list[str] = out["ends"]
     names: list[str] = out["command_names"]
     per: int | None = out["per_flight"]
     n = len(ends)
-    cols = [out[k] for k in _COLUMNS]
+    cols = [out[k] for k in (*_COLUMNS, "beta_est")]
     if per is not None and n >= 8:
         # Equal lengths: one reshape per column, iterated at C speed into views (for a
         # few flights plain slices are cheaper).
@@ -886,4 +894,4 @@ def _unstack(
         )
     else:
         parts = (tuple(c[a:b] for c in cols) for a, b in itertools.pairwise(offsets))
-    return [(p, e, names) for p, e in zip(parts, ends, strict=True)]
+    return [(p[:-1], e, names, p[-1]) for p, e in zip(parts, ends, strict=True)]

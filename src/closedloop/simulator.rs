@@ -59,6 +59,11 @@ pub(super) fn history_to_dict<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let n = h.len();
     let d = PyDict::new(py);
+    // Without sensors the paper's sideslip estimate is that of ideal ones (with sensors
+    // it comes with the estimated columns below).
+    if h.est.chi.is_empty() {
+        d.set_item("beta_est", PyArray1::from_vec(py, h.beta_est()))?;
+    }
     d.set_item("t", PyArray1::from_vec(py, h.t))?;
     d.set_item("state", PyArray1::from_vec(py, h.state).reshape([n, 13])?)?;
     d.set_item("inputs", PyArray1::from_vec(py, h.inputs).reshape([n, 4])?)?;

@@ -91,6 +91,20 @@ impl History {
         self.t.is_empty()
     }
 
+    /// The paper's sideslip estimate, GPS course minus IMU heading wrapped to (-pi, pi],
+    /// of every sample: [`EstHistory::beta_gps`] with sensors; without, what ideal sensors
+    /// give, the true course minus the true heading (the same `wrap_pi(chi - psi)`).
+    pub fn beta_est(&self) -> Vec<f64> {
+        if self.est.beta_gps.len() == self.len() {
+            return self.est.beta_gps.clone();
+        }
+        self.chi
+            .iter()
+            .zip(self.euler.chunks_exact(3))
+            .map(|(chi, e)| crate::state::wrap_pi(chi - e[2]))
+            .collect()
+    }
+
     /// Empty, with room for `n` samples in every column.
     pub fn with_capacity(n: usize) -> Self {
         History {
