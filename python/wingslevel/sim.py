@@ -838,7 +838,7 @@ def _run_batch(
     else:
         out = _unstack(_core.run_batch_stacked(cores, duration, until_plan_end, record_every))
     return [
-        FlightResult(  # type: ignore[call-arg]
+        FlightResult(  # type: ignore[call-arg,misc]
             *cols,
             end,
             c.autopilot_name,
