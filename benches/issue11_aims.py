@@ -11,8 +11,11 @@ every figure is also given as a ratio to it. The load average is printed before 
 - the estimator's cost: the same batch (``record_every`` = 100) flown on the ``vn200`` and
   ``hobby`` sensor presets (``wl.Sensors`` presets, the chapter-8 estimator), as a ratio to
   ideal sensors;
-- the native vector env: one ``step`` of ``ImageSurveyVectorEnv(4096)`` (decimation 2,
-  the default; ``assisted`` actions, zeros);
+- the native vector env: ``ImageSurveyVectorEnv(4096)`` (decimation 2, the default;
+  ``assisted`` actions, zeros), 20 ``step`` calls back to back as a rollout makes them,
+  and one ``step`` alone right after the other cases (cold: the processor has run other
+  work or idled, its caches hold other data; measured at about twice the back-to-back
+  cost per step);
 - a 10-minute flight from Python, every step recorded (``Simulator.run(600)``, 60,000
   steps).
 
@@ -33,6 +36,7 @@ import wingslevel as wl
 N = 4096
 DT = 0.01
 BATCH_S = 1.0
+ROLLOUT = 20
 
 
 def load() -> str:
@@ -89,6 +93,10 @@ def main() -> None:
     actions = np.zeros(venv.action_space.shape)
     venv.step(actions)
 
+    def rollout() -> None:
+        for _ in range(ROLLOUT):
+            venv.step(actions)
+
     flight = wl.Simulator(air, wl.autopilots.ratc(), wl.plans.circle(turns=None), None, DT)
 
     def fly() -> None:
@@ -106,7 +114,8 @@ def main() -> None:
             )
             for suite, every in [("ideal", 10), ("ideal", 100), ("vn200", 100), ("hobby", 100)]
         },
-        "vector env 4096, decimation 2 (env-steps)": (lambda: venv.step(actions), N),
+        "vector env 4096, decimation 2, one step cold": (lambda: venv.step(actions), N),
+        "vector env 4096, decimation 2, 20 steps": (rollout, ROLLOUT * N),
         "10-minute flight, every step recorded": (fly, 60_000),
     }
     times: dict[str, list[float]] = {k: [] for k in cases}
