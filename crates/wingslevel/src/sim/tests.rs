@@ -326,6 +326,32 @@ mod sensors {
         );
     }
 
+    /// The paper's sideslip estimate of a history: GPS course minus estimated heading with
+    /// sensors (their own column), the true course minus the true heading without, wrapped
+    /// to (-pi, pi] (the rectangle's turns cross +-pi).
+    #[test]
+    fn beta_est_is_course_minus_heading() {
+        use std::f64::consts::PI;
+        let plain = rect(3).run(60.0, false, 1).unwrap().0;
+        let b = plain.beta_est();
+        assert_eq!(b.len(), plain.len());
+        let mut crossed = 0;
+        for (i, v) in b.iter().enumerate() {
+            let d = plain.chi[i] - plain.euler[3 * i + 2];
+            // the same angle, reduced to (-pi, pi]
+            assert!(*v > -PI && *v <= PI, "sample {i}: {v}");
+            let k = ((d - v) / (2.0 * PI)).round();
+            assert!((d - v - k * 2.0 * PI).abs() < 1e-12, "sample {i}");
+            crossed += usize::from(k != 0.0);
+        }
+        assert!(crossed > 0, "no sample needed wrapping");
+        let mut v = rect(3);
+        v.set_sensors(SensorSuite::preset("vn200").unwrap())
+            .unwrap();
+        let hv = v.run(60.0, false, 1).unwrap().0;
+        assert_eq!(hv.beta_est(), hv.est.beta_gps);
+    }
+
     /// Flights with sensors and servos give the same bits alone and in a lock-step batch.
     #[test]
     fn sensor_flights_in_batches_equal_single_runs() {
