@@ -302,27 +302,14 @@ impl Dynamics {
         u: &[F4; 4],
         wind_ned: &V3,
     ) -> [F4; 13] {
-        #[cfg(target_arch = "x86_64")]
-        {
-            use crate::lane::isa::Isa;
-            #[target_feature(enable = "avx2")]
-            fn avx2(
-                d: &Dynamics,
-                x: &[F4; 13],
-                r: &[[F4; 3]; 3],
-                air: &Air4,
-                u: &[F4; 4],
-                w: &V3,
-            ) -> [F4; 13] {
-                d.step_lanes_from(x, r, air, u, w)
-            }
-            if isa >= Isa::Avx2 && Isa::Avx2.is_available() {
-                // SAFETY: the processor has AVX2 (checked just above).
-                return unsafe { avx2(self, x, r, air, u, wind_ned) };
-            }
-        }
-        let _ = isa;
-        self.step_lanes_from(x, r, air, u, wind_ned)
+        crate::lane::isa::on_level!(isa, |
+            d: &Dynamics = self,
+            x: &[F4; 13] = x,
+            r: &[[F4; 3]; 3] = r,
+            air: &Air4 = air,
+            u: &[F4; 4] = u,
+            w: &V3 = wind_ned,
+        | -> [F4; 13] { d.step_lanes_from(x, r, air, u, w) })
     }
 
     /// [`Dynamics::step`] with the state, inputs and wind checked first and the result
@@ -449,20 +436,11 @@ pub fn air_lanes<L: Lane>(x: &[L; 13], r: &[[L; 3]; 3], wind_ned: &Vec3<L>) -> A
 /// [`air_lanes`] of four aircraft compiled for `isa` when the processor has it (AVX2
 /// registers hold the four lanes), else for the SSE2 baseline; bit-identical across levels.
 pub(crate) fn air4_on(isa: crate::lane::isa::Isa, x: &[F4; 13], r: &[[F4; 3]; 3], w: &V3) -> Air4 {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use crate::lane::isa::Isa;
-        #[target_feature(enable = "avx2")]
-        fn avx2(x: &[F4; 13], r: &[[F4; 3]; 3], w: &V3) -> Air4 {
-            air_lanes(x, r, w)
-        }
-        if isa >= Isa::Avx2 && Isa::Avx2.is_available() {
-            // SAFETY: the processor has AVX2 (checked just above).
-            return unsafe { avx2(x, r, w) };
-        }
-    }
-    let _ = isa;
-    air_lanes(x, r, w)
+    crate::lane::isa::on_level!(isa, |
+        x: &[F4; 13] = x,
+        r: &[[F4; 3]; 3] = r,
+        w: &V3 = w,
+    | -> Air4 { air_lanes(x, r, w) })
 }
 
 /// [`normalize_quat`] of one state or several in lock step.

@@ -154,6 +154,41 @@ pub fn set_isa(isa: Option<Isa>) -> Result<()> {
     Ok(())
 }
 
+/// `$body` (over the named arguments, each given its type and the variable it takes) compiled for AVX2
+/// when `$isa` asks for it and the processor has it (four [`F4`] lanes in one register),
+/// else for the SSE2 baseline: the run-time dispatch of the closed loop's lane code (the
+/// group's RK4, gusts, air data and step end). Both copies make the same IEEE operations
+/// in the same order, so the result does not depend on the level. The body should call
+/// `#[inline(always)]` functions, so that they are compiled into each copy.
+///
+/// ```ignore
+/// on_level!(isa, |x: &[F4; 13] = x, w: &V3 = wind| -> Air4 { air_lanes(x, w) })
+/// ```
+macro_rules! on_level {
+    ($isa:expr, |$($arg:ident: $ty:ty = $val:ident),+ $(,)?| -> $ret:ty $body:block) => {{
+        #[inline(always)]
+        fn here($($arg: $ty),+) -> $ret $body
+        // The body written into each copy (a call of `here` cost an extra copy of the
+        // result, 19 instructions per step end of one aircraft).
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2")]
+        fn avx2($($arg: $ty),+) -> $ret $body
+        /// Never called: no processor of this architecture has the AVX2 level.
+        #[cfg(not(target_arch = "x86_64"))]
+        unsafe fn avx2($($arg: $ty),+) -> $ret {
+            here($($arg),+)
+        }
+        let isa: $crate::lane::isa::Isa = $isa;
+        if isa >= $crate::lane::isa::Isa::Avx2 && $crate::lane::isa::Isa::Avx2.is_available() {
+            // SAFETY: the processor has AVX2 (checked just above).
+            unsafe { avx2($($val),+) }
+        } else {
+            here($($val),+)
+        }
+    }};
+}
+pub(crate) use on_level;
+
 #[cfg(test)]
 mod tests {
     use super::Isa;

@@ -10,7 +10,7 @@ use crate::dynamics::aero::AirLanes;
 use crate::dynamics::{AirData, air4, rotation4};
 use crate::error::{Error, Result};
 use crate::guidance::PathCommand;
-use crate::lane::isa::Isa;
+use crate::lane::isa::{Isa, on_level};
 use crate::lane::{F4, LANES, V3, mat_vec};
 use crate::math;
 use crate::state::{self, EulerArguments, Inputs, State};
@@ -120,19 +120,9 @@ impl StepEnd {
     /// the bits of the scalar call (callgrind: 420 instructions per step end on AVX2,
     /// against 793 for the six scalar calls).
     pub(super) fn of_on(isa: Isa, x: &State, wind: &Vector3<f64>) -> Self {
-        #[cfg(target_arch = "x86_64")]
-        {
-            #[target_feature(enable = "avx2")]
-            fn avx2(x: &State, wind: &Vector3<f64>) -> StepEnd {
-                StepEnd::of_packed(x, wind)
-            }
-            if isa >= Isa::Avx2 && Isa::Avx2.is_available() {
-                // SAFETY: the processor has AVX2 (checked just above).
-                return unsafe { avx2(x, wind) };
-            }
-        }
-        let _ = isa;
-        Self::of_packed(x, wind)
+        on_level!(isa, |x: &State = x, wind: &Vector3<f64> = wind| -> StepEnd {
+            StepEnd::of_packed(x, wind)
+        })
     }
 
     /// [`StepEnd::of_on`] on the active level.
@@ -178,19 +168,9 @@ impl StepEnd {
     /// the SSE2 baseline, as [`air4_on`](crate::dynamics::air4_on); bit-identical across
     /// levels.
     pub(super) fn of4_on(isa: Isa, x: &[F4; 13], wind: &V3) -> [Self; LANES] {
-        #[cfg(target_arch = "x86_64")]
-        {
-            #[target_feature(enable = "avx2")]
-            fn avx2(x: &[F4; 13], wind: &V3) -> [StepEnd; LANES] {
-                StepEnd::of4(x, wind)
-            }
-            if isa >= Isa::Avx2 && Isa::Avx2.is_available() {
-                // SAFETY: the processor has AVX2 (checked just above).
-                return unsafe { avx2(x, wind) };
-            }
-        }
-        let _ = isa;
-        Self::of4(x, wind)
+        on_level!(isa, |x: &[F4; 13] = x, wind: &V3 = wind| -> [StepEnd; LANES] {
+            StepEnd::of4(x, wind)
+        })
     }
 
     /// [`StepEnd::of4_on`] on the level it was compiled for.

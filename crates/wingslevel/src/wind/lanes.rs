@@ -92,19 +92,7 @@ fn step_lanes(g: &GustLanes) -> GustOut {
 /// [`step_lanes`] compiled for `isa` when the processor has it (AVX2 registers hold the
 /// four lanes), else for the SSE2 baseline; bit-identical across levels.
 fn step_lanes_on(isa: Isa, g: &GustLanes) -> GustOut {
-    #[cfg(target_arch = "x86_64")]
-    {
-        #[target_feature(enable = "avx2")]
-        fn avx2(g: &GustLanes) -> GustOut {
-            step_lanes(g)
-        }
-        if isa >= Isa::Avx2 && Isa::Avx2.is_available() {
-            // SAFETY: the processor has AVX2 (checked just above).
-            return unsafe { avx2(g) };
-        }
-    }
-    let _ = isa;
-    step_lanes(g)
+    crate::lane::isa::on_level!(isa, |g: &GustLanes = g| -> GustOut { step_lanes(g) })
 }
 
 impl WindModel {
