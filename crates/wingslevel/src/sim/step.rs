@@ -117,7 +117,7 @@ impl StepEnd {
     /// and their two arc sines (pitch, sideslip) in one more, compiled for `isa` when the
     /// processor has it (AVX2 registers hold the four lanes), else for the SSE2 baseline.
     /// Every lane runs the `f64` kernel's operations in the same order, so each angle has
-    /// the bits of the scalar call (callgrind: 420 instructions per step end on AVX2,
+    /// the bits of the scalar call (callgrind: 439 instructions per step end on AVX2,
     /// against 793 for the six scalar calls).
     pub(super) fn of_on(isa: Isa, x: &State, wind: &Vector3<f64>) -> Self {
         on_level!(isa, |x: &State = x, wind: &Vector3<f64> = wind| -> StepEnd {
