@@ -251,22 +251,20 @@ pub fn validate_state(x: &State) -> Result<()> {
     Ok(())
 }
 
-/// Wrap an angle to (-pi, pi].
-#[inline]
-pub fn wrap_pi(a: f64) -> f64 {
+/// Wrap an angle to (-pi, pi] (lane by lane for a group's lanes).
+#[inline(always)]
+pub fn wrap_pi<L: Lane>(a: L) -> L {
     use std::f64::consts::{PI, TAU};
     // For |a| < 2 pi, `a % TAU` is `a` exactly, so `rem_euclid` reduces to the one
     // conditional addition below: the same result bit for bit without the `fmod` call
-    // (the common case: differences of angles already in (-pi, pi]).
-    let mut w = if a.abs() < TAU {
-        if a < 0.0 { a + TAU } else { a }
-    } else {
-        a.rem_euclid(TAU)
-    };
-    if w > PI {
-        w -= TAU;
+    // (the common case: differences of angles already in (-pi, pi]). Larger angles (and
+    // NaN) go through `rem_euclid`.
+    let small = a.abs().lt(L::splat(TAU));
+    let mut w = L::select(a.lt(L::splat(0.0)), a + TAU, a);
+    if L::any(!small) {
+        w = L::select(small, w, a.map(|v| v.rem_euclid(TAU)));
     }
-    w
+    L::select(w.gt(L::splat(PI)), w - TAU, w)
 }
 
 #[cfg(test)]

@@ -45,6 +45,7 @@
 use super::Measured;
 use crate::dynamics::rigid_body::gammas;
 use crate::error::{Error, Result};
+use crate::lane::{Lane, lanes_of};
 use crate::params::AircraftParams;
 
 /// Smallest accepted `1 - kappa (C_p_delta_r C_r_delta_a) / (C_p_delta_a C_r_delta_r)`: below
@@ -53,31 +54,41 @@ const MIN_DETERMINANT: f64 = 0.5;
 
 /// The moment-coefficient ratios of the cancellation, folded once per aircraft.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MomentCompensation {
+pub struct MomentCompensation<L = f64> {
     /// Half span `b / 2`, m.
-    half_b: f64,
+    half_b: L,
     /// `C_p_beta / C_p_delta_a`.
-    roll_beta: f64,
+    roll_beta: L,
     /// `C_p_r / C_p_delta_a`.
-    roll_r: f64,
+    roll_r: L,
     /// `C_p_delta_r / C_p_delta_a`.
-    roll_dr: f64,
+    roll_dr: L,
     /// `C_r_beta / C_r_delta_r`.
-    yaw_beta: f64,
+    yaw_beta: L,
     /// `C_r_p / C_r_delta_r`.
-    yaw_p: f64,
+    yaw_p: L,
     /// `C_r_delta_a / C_r_delta_r`.
-    yaw_da: f64,
+    yaw_da: L,
 }
 
 /// The deflections (about trim) that one update commands after cancellation.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Compensated {
+pub struct Compensated<L = f64> {
     /// Aileron about trim, rad.
-    pub delta_a: f64,
+    pub delta_a: L,
     /// Rudder about trim, rad.
-    pub delta_r: f64,
+    pub delta_r: L,
 }
+
+lanes_of!(MomentCompensation {
+    half_b,
+    roll_beta,
+    roll_r,
+    roll_dr,
+    yaw_beta,
+    yaw_p,
+    yaw_da,
+});
 
 impl MomentCompensation {
     /// The cancellation coefficients of `params`; refuses an airframe without roll or yaw
@@ -123,28 +134,43 @@ impl MomentCompensation {
         Ok(mc)
     }
 
-    #[inline]
-    fn determinant(&self, kappa: f64) -> f64 {
-        1.0 - kappa * self.roll_dr * self.yaw_da
+    /// No cancellation (every ratio zero): the settings of an autopilot without it.
+    pub(crate) fn none() -> Self {
+        MomentCompensation {
+            half_b: 0.0,
+            roll_beta: 0.0,
+            roll_r: 0.0,
+            roll_dr: 0.0,
+            yaw_beta: 0.0,
+            yaw_p: 0.0,
+            yaw_da: 0.0,
+        }
+    }
+}
+
+impl<L: Lane> MomentCompensation<L> {
+    #[inline(always)]
+    fn determinant(&self, kappa: L) -> L {
+        L::splat(1.0) - kappa * self.roll_dr * self.yaw_da
     }
 
     /// `b / (2 Va)` of the rate terms (0 below 1 m/s).
-    #[inline]
-    fn rate_factor(&self, m: &Measured) -> f64 {
-        if m.va > 1.0 { self.half_b / m.va } else { 0.0 }
+    #[inline(always)]
+    fn rate_factor(&self, m: &Measured<L>) -> L {
+        L::select(m.va.gt(L::splat(1.0)), self.half_b / m.va, L::splat(0.0))
     }
 
     /// Aileron feed-forward of the sideslip and yaw-rate rolling moments, rad.
-    #[inline]
-    fn roll_feedforward(&self, m: &Measured) -> f64 {
+    #[inline(always)]
+    fn roll_feedforward(&self, m: &Measured<L>) -> L {
         -(self.roll_beta * m.beta + self.roll_r * self.rate_factor(m) * m.r)
     }
 
     /// Cancel the modelled disturbance moments: `u_a`, `u_r` are the roll and rudder loop
     /// outputs about trim (rad), `kappa` the rudder share; sideslip, rates and airspeed
     /// come from `m`.
-    #[inline]
-    pub fn apply(&self, u_a: f64, u_r: f64, kappa: f64, m: &Measured) -> Compensated {
+    #[inline(always)]
+    pub fn apply(&self, u_a: L, u_r: L, kappa: L, m: &Measured<L>) -> Compensated<L> {
         let f_a = self.roll_feedforward(m);
         let f_r = -kappa * (self.yaw_beta * m.beta + self.yaw_p * self.rate_factor(m) * m.p);
         // delta_a = u_a + f_a - roll_dr delta_r, delta_r = u_r + f_r - kappa yaw_da delta_a
@@ -155,8 +181,8 @@ impl MomentCompensation {
 
     /// The aileron about trim for the roll-loop output `u_a` once the rudder about trim is
     /// known (`rudder`, e.g. after its saturation): the first line of the pair alone.
-    #[inline]
-    pub fn aileron_for(&self, u_a: f64, rudder: f64, m: &Measured) -> f64 {
+    #[inline(always)]
+    pub fn aileron_for(&self, u_a: L, rudder: L, m: &Measured<L>) -> L {
         u_a + self.roll_feedforward(m) - self.roll_dr * rudder
     }
 }

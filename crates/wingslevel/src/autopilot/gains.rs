@@ -3,6 +3,7 @@
 
 use crate::design::GainSet;
 use crate::error::{Error, Result};
+use crate::lane::lanes_of;
 use serde::{Deserialize, Serialize};
 
 /// Every gain of the lateral and longitudinal loops. Signs follow the plant coefficients
@@ -10,42 +11,62 @@ use serde::{Deserialize, Serialize};
 /// `Gains::default()` is all zero: a starting point for user-supplied gain sets.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Gains {
+pub struct Gains<L = f64> {
     /// Roll PD proportional gain (aileron per rad of bank error).
-    pub roll_kp: f64,
+    pub roll_kp: L,
     /// Roll rate gain.
-    pub roll_kd: f64,
+    pub roll_kd: L,
     /// Optional roll integral gain (0 = the paper's PD).
-    pub roll_ki: f64,
+    pub roll_ki: L,
     /// AOTC course PI proportional gain (bank per rad of course error).
-    pub course_kp: f64,
+    pub course_kp: L,
     /// AOTC course integral gain.
-    pub course_ki: f64,
+    pub course_ki: L,
     /// RATC heading PD proportional gain (rudder per rad of heading error), eq:gen61c.
-    pub heading_kp: f64,
+    pub heading_kp: L,
     /// RATC heading rate gain, eq:gen61c.
-    pub heading_kd: f64,
+    pub heading_kd: L,
     /// AOTC sideslip-hold proportional gain (rudder per rad of -beta).
-    pub sideslip_kp: f64,
+    pub sideslip_kp: L,
     /// AOTC sideslip-hold integral gain.
-    pub sideslip_ki: f64,
+    pub sideslip_ki: L,
     /// AOTC yaw-damper gain (rudder per rad/s of washed-out yaw rate).
-    pub yaw_damper_kr: f64,
+    pub yaw_damper_kr: L,
     /// Yaw-damper washout pole, rad/s.
-    pub yaw_damper_pole: f64,
+    pub yaw_damper_pole: L,
     /// Pitch PD proportional gain.
-    pub pitch_kp: f64,
+    pub pitch_kp: L,
     /// Pitch rate gain.
-    pub pitch_kd: f64,
+    pub pitch_kd: L,
     /// Altitude PI proportional gain (pitch per m).
-    pub altitude_kp: f64,
+    pub altitude_kp: L,
     /// Altitude integral gain.
-    pub altitude_ki: f64,
+    pub altitude_ki: L,
     /// Airspeed PI proportional gain (throttle per m/s).
-    pub airspeed_kp: f64,
+    pub airspeed_kp: L,
     /// Airspeed integral gain.
-    pub airspeed_ki: f64,
+    pub airspeed_ki: L,
 }
+
+lanes_of!(Gains {
+    roll_kp,
+    roll_kd,
+    roll_ki,
+    course_kp,
+    course_ki,
+    heading_kp,
+    heading_kd,
+    sideslip_kp,
+    sideslip_ki,
+    yaw_damper_kr,
+    yaw_damper_pole,
+    pitch_kp,
+    pitch_kd,
+    altitude_kp,
+    altitude_ki,
+    airspeed_kp,
+    airspeed_ki,
+});
 
 impl Gains {
     /// Flatten a synthesised [`GainSet`]. The yaw damper (not a second-order design) uses

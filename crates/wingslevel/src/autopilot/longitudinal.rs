@@ -3,71 +3,84 @@
 //! the trim values.
 
 use super::gains::Gains;
-use super::pid::{Integrator, sat, sat_sign};
+use super::pid::{Integrator, clamp, sat, sat_sign};
+use crate::lane::{Lane, lanes_of};
 
 /// Longitudinal limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LonLimits {
+pub struct LonLimits<L = f64> {
     /// Pitch command limit about trim, rad.
-    pub theta_max: f64,
+    pub theta_max: L,
     /// Elevator travel, rad.
-    pub delta_e_max: f64,
+    pub delta_e_max: L,
 }
 
 /// Longitudinal controller state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Longitudinal {
-    alt_int: Integrator,
-    va_int: Integrator,
+pub struct Longitudinal<L = f64> {
+    alt_int: Integrator<L>,
+    va_int: Integrator<L>,
 }
 
 /// Output of one longitudinal update.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LonOutput {
+pub struct LonOutput<L = f64> {
     /// Elevator, rad.
-    pub delta_e: f64,
+    pub delta_e: L,
     /// Throttle, 0..1.
-    pub delta_t: f64,
+    pub delta_t: L,
     /// Pitch command, rad.
-    pub theta_c: f64,
+    pub theta_c: L,
 }
 
 /// Trim references the channel works about.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LonTrim {
+pub struct LonTrim<L = f64> {
     /// Trim pitch, rad.
-    pub theta: f64,
+    pub theta: L,
     /// Trim elevator, rad.
-    pub delta_e: f64,
+    pub delta_e: L,
     /// Trim throttle.
-    pub delta_t: f64,
+    pub delta_t: L,
 }
 
-impl Longitudinal {
+lanes_of!(LonLimits {
+    theta_max,
+    delta_e_max
+});
+lanes_of!(LonTrim {
+    theta,
+    delta_e,
+    delta_t
+});
+lanes_of!(Longitudinal {} nested { alt_int: Integrator, va_int: Integrator });
+
+impl<L: Lane> Longitudinal<L> {
     /// One update from altitude `h` (m, up), airspeed `va`, pitch `theta` and rate `q`.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub fn update(
         &mut self,
-        g: &Gains,
-        lim: &LonLimits,
-        trim: &LonTrim,
-        h_c: f64,
-        va_c: f64,
-        h: f64,
-        va: f64,
-        theta: f64,
-        q: f64,
-        dt: f64,
-    ) -> LonOutput {
+        g: &Gains<L>,
+        lim: &LonLimits<L>,
+        trim: &LonTrim<L>,
+        h_c: L,
+        va_c: L,
+        h: L,
+        va: L,
+        theta: L,
+        q: L,
+        dt: L,
+    ) -> LonOutput<L> {
+        let (zero, one) = (L::splat(0.0), L::splat(1.0));
         // Altitude error clipped so a large step climbs at the limit rather than winding up.
-        let e_h = (h_c - h).clamp(-50.0, 50.0);
+        let e_h = clamp(h_c - h, L::splat(-50.0), L::splat(50.0));
         let raw_p = g.altitude_kp * e_h;
-        let i_lim = if g.altitude_ki.abs() > 0.0 {
-            lim.theta_max / g.altitude_ki.abs()
-        } else {
-            0.0
-        };
+        let i_lim = L::select(
+            g.altitude_ki.abs().gt(zero),
+            lim.theta_max / g.altitude_ki.abs(),
+            zero,
+        );
         let unsat = raw_p + g.altitude_ki * self.alt_int.value;
         let ss = sat_sign(unsat, lim.theta_max);
         let i = self
@@ -80,22 +93,24 @@ impl Longitudinal {
 
         let e_v = va_c - va;
         let t_unsat = trim.delta_t + g.airspeed_kp * e_v + g.airspeed_ki * self.va_int.value;
-        let t_ss = if t_unsat > 1.0 {
-            1.0
-        } else if t_unsat < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let vi_lim = if g.airspeed_ki.abs() > 0.0 {
-            1.0 / g.airspeed_ki.abs()
-        } else {
-            0.0
-        };
+        let t_ss = L::select(
+            t_unsat.gt(one),
+            one,
+            L::select(t_unsat.lt(zero), -one, zero),
+        );
+        let vi_lim = L::select(
+            g.airspeed_ki.abs().gt(zero),
+            one / g.airspeed_ki.abs(),
+            zero,
+        );
         let vi = self
             .va_int
             .update(e_v, dt, vi_lim, t_ss, g.airspeed_ki.signum());
-        let delta_t = (trim.delta_t + g.airspeed_kp * e_v + g.airspeed_ki * vi).clamp(0.0, 1.0);
+        let delta_t = clamp(
+            trim.delta_t + g.airspeed_kp * e_v + g.airspeed_ki * vi,
+            zero,
+            one,
+        );
         LonOutput {
             delta_e,
             delta_t,
@@ -105,6 +120,7 @@ impl Longitudinal {
 
     /// Zero the integrators.
     pub fn reset(&mut self) {
-        *self = Longitudinal::default();
+        self.alt_int.reset();
+        self.va_int.reset();
     }
 }

@@ -18,6 +18,7 @@
 
 pub mod compensation;
 pub mod gains;
+pub(crate) mod law;
 pub mod longitudinal;
 pub mod pid;
 pub mod slew;
@@ -33,14 +34,15 @@ pub use survey::{SurveyConfig, SurveyEvent, SurveyEventKind};
 use crate::design::{DesignSpec, synthesize};
 use crate::dynamics::{AirData, Dynamics};
 use crate::error::{Error, Result};
+use crate::lane::lanes_of;
 use crate::linear::LinearModel;
 use crate::params::AircraftParams;
-use crate::state::{self, State, wrap_pi};
+use crate::state::{self, State};
 use crate::trim::{Trim, trim};
-use longitudinal::{LonLimits, LonTrim, Longitudinal};
+use law::{Heading, LawSettings, LawState};
+use longitudinal::{LonLimits, LonTrim};
 use nalgebra::Vector3;
-use pid::{Integrator, Washout, sat, sat_sign};
-use slew::Slew;
+use pid::sat;
 use survey::{Handover, Supervisor, SurveyInputs};
 
 /// What the AOTC rudder does.
@@ -142,32 +144,46 @@ impl AutopilotConfig {
     }
 }
 
-/// The measurements the autopilot uses (all exact: no sensor model).
+/// The measurements the autopilot uses (of one aircraft, or lanes of a group's).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Measured {
+pub struct Measured<L = f64> {
     /// Bank, rad.
-    pub phi: f64,
+    pub phi: L,
     /// Pitch, rad.
-    pub theta: f64,
+    pub theta: L,
     /// Heading, rad.
-    pub psi: f64,
+    pub psi: L,
     /// Body rates, rad/s.
-    pub p: f64,
+    pub p: L,
     /// Pitch rate.
-    pub q: f64,
+    pub q: L,
     /// Yaw rate.
-    pub r: f64,
+    pub r: L,
     /// Airspeed, m/s.
-    pub va: f64,
+    pub va: L,
     /// Sideslip, rad.
-    pub beta: f64,
+    pub beta: L,
     /// Course over ground, rad.
-    pub chi: f64,
+    pub chi: L,
     /// Ground speed, m/s.
-    pub vg: f64,
+    pub vg: L,
     /// Altitude, m (positive up).
-    pub h: f64,
+    pub h: L,
 }
+
+lanes_of!(Measured {
+    phi,
+    theta,
+    psi,
+    p,
+    q,
+    r,
+    va,
+    beta,
+    chi,
+    vg,
+    h,
+});
 
 impl Measured {
     /// From a state and its air data.
@@ -207,36 +223,19 @@ pub struct ApOutput {
     pub theta_c: f64,
 }
 
-/// Trim references of the autopilot.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct TrimRef {
-    lon: LonTrim,
-    delta_a: f64,
-    delta_r: f64,
-}
-
 /// A lateral + longitudinal autopilot with its integrator and filter states.
 #[derive(Debug, Clone)]
 pub struct Autopilot {
     gains: Gains,
     cfg: AutopilotConfig,
-    lon_lim: LonLimits,
-    delta_a_max: f64,
-    delta_r_max: f64,
-    trim: TrimRef,
-    course_int: Integrator,
-    roll_int: Integrator,
-    beta_int: Integrator,
-    washout: Washout,
-    lon: Longitudinal,
-    slew: Slew,
-    compensation: Option<MomentCompensation>,
+    /// Gains, limits, trim and switches in the form the law reads ([`law`]).
+    law: LawSettings,
+    /// Integrator, filter and slew states.
+    state: LawState,
     /// The survey supervisor setting `kappa` each step (`None`: `cfg.kappa` throughout).
     survey: Option<Box<Supervisor>>,
     /// Active segment index and whether it is an imaging line (set by the simulator).
     segment: (usize, bool),
-    /// Rudder of the previous update, rad.
-    last_delta_r: f64,
 }
 
 impl Autopilot {
@@ -249,38 +248,34 @@ impl Autopilot {
     ) -> Result<Self> {
         gains.validate()?;
         cfg.validate()?;
-        Ok(Autopilot {
-            gains,
-            cfg,
-            lon_lim: LonLimits {
+        let compensation = if cfg.moment_compensation {
+            Some(MomentCompensation::new(params)?)
+        } else {
+            None
+        };
+        let law = LawSettings::new(
+            &gains,
+            &cfg,
+            LonLimits {
                 theta_max: cfg.theta_max,
                 delta_e_max: params.limits.delta_e_max,
             },
-            delta_a_max: params.limits.delta_a_max,
-            delta_r_max: params.limits.delta_r_max,
-            trim: TrimRef {
-                lon: LonTrim {
-                    theta: trim.theta,
-                    delta_e: trim.inputs.delta_e,
-                    delta_t: trim.inputs.delta_t,
-                },
-                delta_a: trim.inputs.delta_a,
-                delta_r: trim.inputs.delta_r,
+            LonTrim {
+                theta: trim.theta,
+                delta_e: trim.inputs.delta_e,
+                delta_t: trim.inputs.delta_t,
             },
-            course_int: Integrator::default(),
-            roll_int: Integrator::default(),
-            beta_int: Integrator::default(),
-            washout: Washout::default(),
-            lon: Longitudinal::default(),
-            slew: Slew::default(),
-            compensation: if cfg.moment_compensation {
-                Some(MomentCompensation::new(params)?)
-            } else {
-                None
-            },
+            (params.limits.delta_a_max, params.limits.delta_r_max),
+            (trim.inputs.delta_a, trim.inputs.delta_r),
+            compensation,
+        );
+        Ok(Autopilot {
+            gains,
+            cfg,
+            law,
+            state: LawState::zero(trim.inputs.delta_r),
             survey: None,
             segment: (0, false),
-            last_delta_r: trim.inputs.delta_r,
         })
     }
 
@@ -349,6 +344,7 @@ impl Autopilot {
     pub fn set_gains(&mut self, gains: Gains) -> Result<()> {
         gains.validate()?;
         self.gains = gains;
+        self.law.gains = gains;
         Ok(())
     }
 
@@ -356,177 +352,105 @@ impl Autopilot {
     /// from `other` to this autopilot in flight continues its controller states (bumpless
     /// where the gains match; a loop this autopilot does not use ignores its state).
     pub fn carry_states_from(&mut self, other: &Autopilot) {
-        self.course_int = other.course_int;
-        self.roll_int = other.roll_int;
-        self.beta_int = other.beta_int;
-        self.washout = other.washout;
-        self.lon = other.lon;
-        self.slew = other.slew;
+        self.state = LawState {
+            last_delta_r: self.state.last_delta_r,
+            ..other.state
+        };
     }
 
     /// Zero every integrator and filter (start of a new run).
     pub fn reset(&mut self) {
-        self.course_int.reset();
-        self.roll_int.reset();
-        self.beta_int.reset();
-        self.washout.reset();
-        self.lon.reset();
-        self.slew.reset();
+        self.state = LawState::zero(self.law.trim_delta_r);
         if let Some(s) = &mut self.survey {
             s.reset();
         }
-        self.last_delta_r = self.trim.delta_r;
+    }
+
+    /// The law's settings and states (read by the closed-loop groups, [`law`]).
+    #[inline]
+    pub(crate) fn law(&self) -> (&LawSettings, &LawState) {
+        (&self.law, &self.state)
+    }
+
+    /// Replace the law's states (written back by the closed-loop groups).
+    #[inline]
+    pub(crate) fn set_law_state(&mut self, state: LawState) {
+        self.state = state;
+    }
+
+    /// Whether a survey supervisor sets the rudder share ([`Autopilot::supervise`]).
+    #[inline]
+    pub(crate) fn is_supervised(&self) -> bool {
+        self.survey.is_some()
+    }
+
+    /// The rudder share of this update, between the law's [`law::head`] and [`law::tail`]:
+    /// `cfg.kappa`, or the survey supervisor's, which at a hand-over to AOTC also starts
+    /// the receiving loops from the current state in `st` (the law's states of this
+    /// update).
+    #[inline]
+    pub(crate) fn supervise(
+        &mut self,
+        st: &mut LawState,
+        heading: &Heading,
+        beta: f64,
+        dt: f64,
+    ) -> f64 {
+        match &mut self.survey {
+            None => self.cfg.kappa,
+            Some(sup) => {
+                let (law, cfg, segment) = (&self.law, &self.cfg, self.segment);
+                Self::supervised(sup, law, cfg, segment, st, heading, beta, dt)
+            }
+        }
+    }
+
+    /// [`Autopilot::supervise`] with a supervisor, from the autopilot's parts.
+    #[allow(clippy::too_many_arguments)]
+    fn supervised(
+        sup: &mut Supervisor,
+        law: &LawSettings,
+        cfg: &AutopilotConfig,
+        segment: (usize, bool),
+        st: &mut LawState,
+        heading: &Heading,
+        beta: f64,
+        dt: f64,
+    ) -> f64 {
+        let inp = SurveyInputs {
+            segment: segment.0,
+            imaging_line: segment.1,
+            heading_error: heading.heading_error,
+            beta,
+            rudder_share: st.last_delta_r.abs() / law.delta_r_max,
+        };
+        if sup.update(&inp, dt) == Handover::ToAotc {
+            // The receiving loops start from the current state: no bank to hold (wings
+            // level), and the sideslip hold takes the rudder RATC held.
+            st.course_int.reset();
+            let g = &law.gains;
+            if cfg.aotc_rudder == AotcRudder::SideslipHold && g.sideslip_ki != 0.0 {
+                let lim = law.delta_r_max / g.sideslip_ki.abs();
+                let offset = st.last_delta_r - law.trim_delta_r + g.sideslip_kp * beta;
+                st.beta_int.value = sat(offset / g.sideslip_ki, lim);
+            }
+        }
+        sup.kappa
     }
 
     /// One update: course `chi_c` (rad), altitude `h_c` (m, up) and airspeed `va_c` commands.
     #[inline]
     pub fn update(&mut self, chi_c: f64, h_c: f64, va_c: f64, m: &Measured, dt: f64) -> ApOutput {
-        let chi_s = match &self.cfg.slew {
-            Some(cfg) => self.slew.update(chi_c, cfg, dt),
-            None => chi_c,
-        };
-        let e_chi = wrap_pi(chi_s - m.chi);
-        let psi_c = if self.cfg.course_compensation {
-            wrap_pi(chi_s - wrap_pi(m.chi - m.psi))
-        } else {
-            chi_s
-        };
+        let (law, st) = (&self.law, &mut self.state);
+        let heading = law::head(law, st, m, chi_c, dt);
         let kappa = match &mut self.survey {
             None => self.cfg.kappa,
             Some(sup) => {
-                let inp = SurveyInputs {
-                    segment: self.segment.0,
-                    imaging_line: self.segment.1,
-                    heading_error: wrap_pi(psi_c - m.psi),
-                    beta: m.beta,
-                    rudder_share: self.last_delta_r.abs() / self.delta_r_max,
-                };
-                if sup.update(&inp, dt) == Handover::ToAotc {
-                    // The receiving loops start from the current state: no bank to hold
-                    // (wings level), and the sideslip hold takes the rudder RATC held.
-                    self.course_int.reset();
-                    let g = &self.gains;
-                    if self.cfg.aotc_rudder == AotcRudder::SideslipHold && g.sideslip_ki != 0.0 {
-                        let lim = self.delta_r_max / g.sideslip_ki.abs();
-                        let offset = self.last_delta_r - self.trim.delta_r + g.sideslip_kp * m.beta;
-                        self.beta_int.value = sat(offset / g.sideslip_ki, lim);
-                    }
-                }
-                sup.kappa
+                let (cfg, segment) = (&self.cfg, self.segment);
+                Self::supervised(sup, law, cfg, segment, st, &heading, m.beta, dt)
             }
         };
-        let g = &self.gains;
-
-        // Bank channel (the AOTC share).
-        let phi_c = if kappa < 1.0 {
-            let raw = g.course_kp * e_chi + g.course_ki * self.course_int.value;
-            let lim = if g.course_ki.abs() > 0.0 {
-                self.cfg.phi_max / g.course_ki.abs()
-            } else {
-                0.0
-            };
-            let ss = sat_sign(raw, self.cfg.phi_max);
-            let i = self
-                .course_int
-                .update(e_chi, dt, lim, ss, g.course_ki.signum());
-            (1.0 - kappa) * sat(g.course_kp * e_chi + g.course_ki * i, self.cfg.phi_max)
-        } else {
-            0.0
-        };
-
-        // Roll loop and rudder: the loop outputs about trim, with the integrators at their
-        // previous values first.
-        let e_phi = wrap_pi(phi_c - m.phi);
-        let roll_pd = g.roll_kp * e_phi - g.roll_kd * m.p;
-        let r_ratc = if kappa > 0.0 {
-            g.heading_kp * wrap_pi(psi_c - m.psi) - g.heading_kd * m.r
-        } else {
-            0.0
-        };
-        let sideslip_hold = kappa < 1.0 && self.cfg.aotc_rudder == AotcRudder::SideslipHold;
-        let r_aotc = if kappa < 1.0 {
-            match self.cfg.aotc_rudder {
-                AotcRudder::YawDamper => {
-                    g.yaw_damper_kr * self.washout.update(m.r, g.yaw_damper_pole, dt)
-                }
-                AotcRudder::SideslipHold => -g.sideslip_kp * m.beta,
-            }
-        } else {
-            0.0
-        };
-        // Deflections about trim for given integral terms: the blend, then the moment
-        // compensation (which couples the two surfaces).
-        let comp = self.compensation;
-        let deflect = |roll_i: f64, beta_i: f64| -> (f64, f64, f64) {
-            let u_a = roll_pd + roll_i;
-            let u_r = kappa * r_ratc + (1.0 - kappa) * (r_aotc + beta_i);
-            match &comp {
-                Some(mc) => {
-                    let c = mc.apply(u_a, u_r, kappa, m);
-                    (u_a, c.delta_a, c.delta_r)
-                }
-                None => (u_a, u_a, u_r),
-            }
-        };
-        // Conditional integration sees the saturation of the surface commands as they will
-        // be sent (trim, blend and compensation included).
-        let (_, a0, r0) = deflect(
-            g.roll_ki * self.roll_int.value,
-            g.sideslip_ki * self.beta_int.value,
-        );
-        let roll_i = if g.roll_ki != 0.0 {
-            let ss = sat_sign(self.trim.delta_a + a0, self.delta_a_max);
-            let lim = self.delta_a_max / g.roll_ki.abs();
-            g.roll_ki * self.roll_int.update(e_phi, dt, lim, ss, g.roll_ki.signum())
-        } else {
-            0.0
-        };
-        let beta_i = if sideslip_hold && g.sideslip_ki != 0.0 {
-            let ss = sat_sign(self.trim.delta_r + r0, self.delta_r_max);
-            let lim = self.delta_r_max / g.sideslip_ki.abs();
-            g.sideslip_ki
-                * self
-                    .beta_int
-                    .update(-m.beta, dt, lim, ss, g.sideslip_ki.signum())
-        } else {
-            0.0
-        };
-        let (u_a, c_a, c_r) = deflect(roll_i, beta_i);
-        let delta_r = sat(self.trim.delta_r + c_r, self.delta_r_max);
-        let delta_a = match &comp {
-            // The aileron cancels the cross moment of the rudder actually commanded.
-            Some(mc) => sat(
-                self.trim.delta_a + mc.aileron_for(u_a, delta_r - self.trim.delta_r, m),
-                self.delta_a_max,
-            ),
-            None => sat(self.trim.delta_a + c_a, self.delta_a_max),
-        };
-        self.last_delta_r = delta_r;
-
-        let lon = self.lon.update(
-            g,
-            &self.lon_lim,
-            &self.trim.lon,
-            h_c,
-            va_c,
-            m.h,
-            m.va,
-            m.theta,
-            m.q,
-            dt,
-        );
-        ApOutput {
-            inputs: crate::state::Inputs {
-                delta_e: lon.delta_e,
-                delta_a,
-                delta_r,
-                delta_t: lon.delta_t,
-            },
-            chi_c: chi_s,
-            phi_c,
-            psi_c,
-            theta_c: lon.theta_c,
-        }
+        law::tail(law, st, m, &heading, kappa, h_c, va_c, dt).into()
     }
 }
 
@@ -561,8 +485,13 @@ mod tests {
             ..AutopilotConfig::ratc()
         };
         let mut ap = Autopilot::design(&dynm, 25.0, &DesignSpec::default(), cfg).unwrap();
-        ap.gains.roll_ki = 0.5 * ap.gains.roll_kp;
-        let (trim_a, max_a) = (ap.trim.delta_a, ap.delta_a_max);
+        let roll_ki = 0.5 * ap.gains.roll_kp;
+        ap.set_gains(Gains {
+            roll_ki,
+            ..ap.gains
+        })
+        .unwrap();
+        let (trim_a, max_a) = (ap.law.trim_delta_a, ap.law.delta_a_max);
         // beta 0.8 rad: the dihedral cancellation alone asks for more than the aileron
         // limit; a bank error of -0.05 rad drives the integral the same way.
         for _ in 0..2000 {

@@ -3,7 +3,9 @@
 //! attenuated by a first-order filter of time constant `tau`. This is what removed the roll
 //! spikes at path switches in the paper's flight 3.
 
+use super::pid::clamp;
 use crate::error::{Error, Result};
+use crate::lane::{Lane, lanes_of};
 use crate::state::wrap_pi;
 
 /// Slewing settings.
@@ -30,34 +32,51 @@ impl SlewConfig {
 
 /// Slew state: the command actually passed on.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Slew {
-    out: Option<f64>,
+pub struct Slew<L = f64> {
+    /// The last command passed on (meaningless before the first).
+    out: L,
+    /// 1 once a command has been passed on, else 0.
+    started: L,
+}
+lanes_of!(Slew { out, started });
+
+impl<L: Lane> Slew<L> {
+    /// Pass `chi_c` through the rate limit `rate_max` (rad/s) and the attenuation of time
+    /// constant `tau` (s, 0 = off), angles wrapped, in the lanes where `on` holds; the
+    /// other lanes keep their state and return `chi_c`.
+    #[inline(always)]
+    pub fn update_where(&mut self, on: L::Mask, chi_c: L, rate_max: L, tau: L, dt: L) -> L {
+        let zero = L::splat(0.0);
+        let started = self.started.gt(zero);
+        let mut delta = wrap_pi(chi_c - self.out);
+        let attenuated = tau.gt(zero);
+        if L::any(on & started & attenuated) {
+            // `1 - e^(-dt/tau)` by libm, as the settings are rarely on.
+            let keep = (-dt / tau).map(f64::exp);
+            delta = L::select(attenuated, delta * (L::splat(1.0) - keep), delta);
+        }
+        let max = rate_max * dt;
+        let next = wrap_pi(self.out + clamp(delta, -max, max));
+        let passed = L::select(started, next, chi_c);
+        self.out = L::select(on, passed, self.out);
+        self.started = L::select(on, L::splat(1.0), self.started);
+        L::select(on, passed, chi_c)
+    }
+
+    /// Forget the previous command (the next one passes unchanged).
+    pub fn reset(&mut self) {
+        *self = Slew {
+            out: L::splat(0.0),
+            started: L::splat(0.0),
+        };
+    }
 }
 
 impl Slew {
     /// Pass `chi_c` through the rate limit (and attenuation); angles wrapped.
     #[inline]
     pub fn update(&mut self, chi_c: f64, cfg: &SlewConfig, dt: f64) -> f64 {
-        let prev = match self.out {
-            None => {
-                self.out = Some(chi_c);
-                return chi_c;
-            }
-            Some(p) => p,
-        };
-        let mut delta = wrap_pi(chi_c - prev);
-        if cfg.tau > 0.0 {
-            delta *= 1.0 - (-dt / cfg.tau).exp();
-        }
-        let max = cfg.rate_max * dt;
-        let next = wrap_pi(prev + delta.clamp(-max, max));
-        self.out = Some(next);
-        next
-    }
-
-    /// Forget the previous command (the next one passes unchanged).
-    pub fn reset(&mut self) {
-        self.out = None;
+        self.update_where(true, chi_c, cfg.rate_max, cfg.tau, dt)
     }
 }
 

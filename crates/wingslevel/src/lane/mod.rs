@@ -28,9 +28,11 @@
 //! [`crate::math`] kernels, the blend's overflow branch) are taken only when
 //! [`Lane::any`] lane needs them, and then lane by lane, identically for `f64`.
 
+mod gather;
 pub mod isa;
 mod packed;
 
+pub(crate) use gather::lanes_of;
 pub use packed::{F4, F8};
 
 use std::fmt::Debug;
