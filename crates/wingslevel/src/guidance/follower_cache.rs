@@ -3,10 +3,62 @@
 //! segment) and the horizontal distance to the active orbit's centre found by the last
 //! lateral error. Each method is bit-identical to the uncached function it names.
 
-use super::line::LineFrame;
-use super::orbit::{centre_distance, orbit_course_command_d};
+use super::line::{LineFrame, line_course};
+use super::orbit::{centre_distance, orbit_course};
 use super::{Follower, Path, PathCommand};
+use crate::lane::{Lane, lanes_of};
 use nalgebra::Vector3;
+
+/// What the follower's course command of one aircraft (or of a group's lanes) needs
+/// besides the course flown: on a line (`line` = 1) its course and the cross-track
+/// error, on an orbit (`line` = 0) the position from the centre, the distance to it and
+/// the orbit; the follower's gains.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CourseInputs<L = f64> {
+    pub line: L,
+    pub chi_q: L,
+    pub e_py: L,
+    pub chi_inf: L,
+    pub k_path: L,
+    pub dn: L,
+    pub de: L,
+    pub d: L,
+    pub radius: L,
+    pub lambda: L,
+    pub k_orbit: L,
+}
+lanes_of!(CourseInputs {
+    line,
+    chi_q,
+    e_py,
+    chi_inf,
+    k_path,
+    dn,
+    de,
+    d,
+    radius,
+    lambda,
+    k_orbit,
+});
+
+/// The follower's course command (rad) from `c` flying course `chi`: the line law in the
+/// line lanes, the orbit law in the others (each computed only if a lane needs it).
+#[inline(always)]
+pub(crate) fn course_command<L: Lane>(c: &CourseInputs<L>, chi: L) -> L {
+    let line = c.line.gt(L::splat(0.0));
+    // (No closures: they would be compiled for the baseline level, out of the callers'.)
+    if !L::any(!line) {
+        line_course(c.chi_q, c.e_py, chi, c.chi_inf, c.k_path)
+    } else if !L::any(line) {
+        orbit_course(c.dn, c.de, c.d, c.radius, c.lambda, chi, c.k_orbit)
+    } else {
+        L::select(
+            line,
+            line_course(c.chi_q, c.e_py, chi, c.chi_inf, c.k_path),
+            orbit_course(c.dn, c.de, c.d, c.radius, c.lambda, chi, c.k_orbit),
+        )
+    }
+}
 
 /// The follower's quantities kept between steps (cleared by [`FollowerCache::clear`]
 /// whenever the plan, the state or the position source changes).
@@ -41,7 +93,9 @@ impl FollowerCache {
 
     /// [`Follower::course_command`]`(cmd, pos, chi)`, with the line frame formed once per
     /// segment and the orbit distance of `pos` taken from the last lateral error when that
-    /// was kept for the same segment.
+    /// The follower's course command for `cmd` at `pos` flying course `chi` (rad):
+    /// [`Follower::course_command`], bit for bit, with the line frame and orbit distance
+    /// from the cache.
     #[inline]
     pub fn course_command(
         &mut self,
@@ -50,26 +104,54 @@ impl FollowerCache {
         pos: &Vector3<f64>,
         chi: f64,
     ) -> f64 {
+        course_command(&self.course_inputs(follower, cmd, pos), chi)
+    }
+
+    /// What the follower's course command for `cmd` at `pos` needs besides the course (the
+    /// line frame and orbit distance from the cache), for [`course_command`].
+    #[inline]
+    pub(crate) fn course_inputs(
+        &mut self,
+        follower: &Follower,
+        cmd: &PathCommand,
+        pos: &Vector3<f64>,
+    ) -> CourseInputs {
+        let mut c = CourseInputs {
+            line: 0.0,
+            chi_q: 0.0,
+            e_py: 0.0,
+            chi_inf: follower.chi_inf,
+            k_path: follower.k_path,
+            dn: 0.0,
+            de: 0.0,
+            d: 0.0,
+            radius: 1.0,
+            lambda: 0.0,
+            k_orbit: follower.k_orbit,
+        };
         match cmd.path {
-            Path::Line { origin, dir } => self.line_frame(cmd.index, &dir).course_command(
-                &origin,
-                pos,
-                chi,
-                follower.chi_inf,
-                follower.k_path,
-            ),
+            Path::Line { origin, dir } => {
+                let frame = self.line_frame(cmd.index, &dir);
+                c.line = 1.0;
+                c.chi_q = frame.course();
+                c.e_py = frame.errors(&origin, pos).1;
+            }
             Path::Orbit {
                 center,
                 radius,
                 lambda,
             } => {
-                let d = match self.orbit_distance {
+                c.d = match self.orbit_distance {
                     Some((i, d)) if i == cmd.index => d,
                     _ => centre_distance(&center, pos),
                 };
-                orbit_course_command_d(&center, radius, lambda, pos, d, chi, follower.k_orbit)
+                c.dn = pos.x - center.x;
+                c.de = pos.y - center.y;
+                c.radius = radius;
+                c.lambda = lambda;
             }
         }
+        c
     }
 
     /// [`super::lateral_error`]`(&cmd.path, pos)`. With `keep_orbit_distance` the orbit

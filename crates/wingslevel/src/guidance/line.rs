@@ -1,5 +1,6 @@
 //! Straight-line following (Beard & McLain ch. 10, eq:pathline of the paper).
 
+use crate::lane::Lane;
 use nalgebra::Vector3;
 use std::f64::consts::FRAC_2_PI;
 
@@ -51,10 +52,24 @@ impl LineFrame {
         chi_inf: f64,
         k_path: f64,
     ) -> f64 {
-        let chi_q = chi + crate::state::wrap_pi(self.chi_q - chi);
         let (_, e_py) = self.errors(origin, pos);
-        chi_q - chi_inf * FRAC_2_PI * crate::math::atan(k_path * e_py)
+        line_course(self.chi_q, e_py, chi, chi_inf, k_path)
     }
+
+    /// The line's course `chi_q`, rad.
+    #[inline]
+    pub(crate) fn course(&self) -> f64 {
+        self.chi_q
+    }
+}
+
+/// The line follower's law (eq. 10.8 of Beard & McLain): the course command for a line of
+/// course `chi_q` at cross-track error `e_py`, flying course `chi` (the line's course is
+/// unwrapped to within pi of it); lane by lane for a group's lanes.
+#[inline(always)]
+pub(crate) fn line_course<L: Lane>(chi_q: L, e_py: L, chi: L, chi_inf: L, k_path: L) -> L {
+    let chi_q = chi + crate::state::wrap_pi(chi_q - chi);
+    chi_q - chi_inf * FRAC_2_PI * crate::math::atan(k_path * e_py)
 }
 
 /// Course command of the line follower:

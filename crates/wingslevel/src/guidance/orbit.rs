@@ -1,5 +1,6 @@
 //! Orbit following (Beard & McLain ch. 10) and the orbit lateral error (eq:pathorbit1).
 
+use crate::lane::Lane;
 use crate::math;
 use nalgebra::Vector3;
 use std::f64::consts::FRAC_PI_2;
@@ -53,8 +54,26 @@ pub(crate) fn orbit_course_command_d(
 ) -> f64 {
     let dn = pos.x - center.x;
     let de = pos.y - center.y;
+    orbit_course(dn, de, d, radius, lambda, chi, k_orbit)
+}
+
+/// The orbit follower's law (eq. 10.13 of Beard & McLain): the course command at `(dn,
+/// de)` from the centre, `d` from it (`sqrt(dn^2 + de^2)`), for an orbit of `radius` flown
+/// in direction `lambda` (+1 clockwise), flying course `chi` (the radial angle unwrapped
+/// to within pi of it); lane by lane for a group's lanes.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn orbit_course<L: Lane>(
+    dn: L,
+    de: L,
+    d: L,
+    radius: L,
+    lambda: L,
+    chi: L,
+    k_orbit: L,
+) -> L {
     let gamma = chi + crate::state::wrap_pi(math::atan2(de, dn) - chi);
-    gamma + lambda * (FRAC_PI_2 + math::atan(k_orbit * (d - radius) / radius))
+    gamma + lambda * (math::atan(k_orbit * (d - radius) / radius) + FRAC_PI_2)
 }
 
 #[cfg(test)]
