@@ -8,15 +8,20 @@
 //! estimator, autopilot, input override, servos and wind ([`Simulator::begin_step`]); the
 //! RK4; then errors, estimate and record ([`Simulator::end_step`]). When two or more
 //! simulators of the group fly the same aircraft with the same step, the Dryden gusts
-//! ([`WindModel::sample_lanes`], in the usual case of short normalised steps) and the RK4s
-//! (with the rotation, kinematics and air data of the new states) are made in lanes
+//! ([`WindModel::sample_lanes`], in the usual case of short normalised steps), the
+//! followers' course commands and the autopilots' law (`control`, the law's settings and
+//! states held in lanes across the steps, [`LawLanes`]) and the RK4s (with the rotation,
+//! kinematics and air data of the new states) are made in lanes
 //! ([`Dynamics::step4_from`], bit-identical lane by lane to [`Dynamics::step_from`]), else
-//! one by one; which path runs never changes a bit of the result.
+//! one by one; the path manager's switching, the sensors and the survey supervisor stay
+//! per simulator. Which path runs never changes a bit of the result.
 
+pub use super::control::LawLanes;
+use super::control::control_lanes;
 use super::history::History;
 use super::run_loop::{RunEnd, RunLoop};
 use super::simulator::Simulator;
-use super::step::{StepEnd, StepStart};
+use super::step::{Sensed, StepEnd, StepStart};
 use crate::dynamics::{Air4, Dynamics, air4_on};
 use crate::error::Result;
 use crate::lane::{F4, LANES, V3, isa};
@@ -41,7 +46,10 @@ pub fn same_aircraft(sims: &[&mut Simulator]) -> bool {
 /// of `sims[active[j]]`. `share_lanes` says that the active simulators fly the same
 /// aircraft with the same step ([`same_aircraft`]). Result `j` is that of
 /// `sims[active[j]]` (its record then in [`Simulator::last`]), bit-identical to the
-/// simulator's step alone.
+/// simulator's step alone. The followers and autopilots of a group of two or more that
+/// share lanes run in lanes, their law settings and states held in `laws` across steps
+/// with the same `sims` and `active` ([`LawLanes`]: release it into `sims` before their
+/// autopilots are read or changed, and at the end).
 ///
 /// # Panics
 /// If more than [`LANES`] simulators are active, or `overrides` is neither empty nor one
@@ -51,6 +59,7 @@ pub fn step_group(
     active: &[usize],
     overrides: &[InputOverride<'_>],
     share_lanes: bool,
+    laws: &mut LawLanes,
 ) -> [Result<()>; LANES] {
     let n = active.len();
     assert!(n <= LANES, "at most {LANES} simulators in a group");
@@ -58,6 +67,7 @@ pub fn step_group(
     let mut results: [Result<()>; LANES] = std::array::from_fn(|_| Ok(()));
     let over = |j: usize| overrides.get(j).copied().flatten();
     if n < 2 || !share_lanes {
+        laws.release(sims);
         for (j, &i) in active.iter().enumerate() {
             let s = &mut *sims[i];
             let mut start = None;
@@ -108,11 +118,19 @@ pub fn step_group(
     // The start-of-step air data: in lanes when the gusts were (every step's wind is new),
     // else each step's own (without gusts, kept from the previous step's end).
     let air_lanes = winds.map(|_| air4_on(isa::active(), &x, &r, &w));
-    let mut starts = [None::<StepStart>; LANES];
+    // Guidance and sensing per simulator, the followers and autopilots in lanes, then
+    // the overrides and servos per simulator.
+    // (Written in place: returned by value, each was copied twice.)
+    let mut sensed = [None::<Sensed>; LANES];
     for (j, &i) in active.iter().enumerate() {
         let air = air_lanes.as_ref().map(|a| a.lane(j));
-        // Written in place (returned by value, each start was copied twice, ~0.5 kB).
-        sims[i].begin_step_in(&mut starts[j], r_bi[j], wind[j], air, over(j));
+        sims[i].sense(&mut sensed[j], &r_bi[j], &wind[j], air);
+    }
+    let outs = control_lanes(sims, active, &sensed, laws);
+    let mut starts = [None::<StepStart>; LANES];
+    for (j, &i) in active.iter().enumerate() {
+        let s = sensed[j].as_ref().expect("sensed");
+        sims[i].finish_start(&mut starts[j], s, r_bi[j], wind[j], outs[j], over(j));
     }
     let start = |l: usize| starts[src(l)].as_ref().expect("begun");
     let u: [F4; 4] =
@@ -166,6 +184,7 @@ pub(super) fn fly_group(
         }
     }
     let mut lane_overrides: [InputOverride<'_>; LANES] = [None; LANES];
+    let mut laws = LawLanes::default();
     loop {
         for (r, o) in flying.iter_mut().zip(out.iter_mut()) {
             if r.as_ref().is_some_and(RunLoop::done) {
@@ -189,7 +208,13 @@ pub(super) fn fly_group(
         } else {
             &lane_overrides[..n_active]
         };
-        let results = step_group(sims, &active[..n_active], overrides_now, share_lanes);
+        let results = step_group(
+            sims,
+            &active[..n_active],
+            overrides_now,
+            share_lanes,
+            &mut laws,
+        );
         for (ended, &i) in results.into_iter().zip(&active[..n_active]) {
             let r = flying[i].as_mut().expect("active run");
             match r.after(sims[i], ended) {
@@ -202,6 +227,7 @@ pub(super) fn fly_group(
             }
         }
     }
+    laws.release(sims);
     out.into_iter()
         .map(|o| o.expect("every run ends"))
         .collect()

@@ -6,11 +6,13 @@
 //! - [`simulator`]: one aircraft's simulator ([`Simulator`]) and its runs;
 //! - [`step`]: the closed-loop step of one simulator, before and after its dynamics;
 //! - [`group`]: the one closed-loop step over a group of lanes, and a group's run;
+//! - `control`: the followers and autopilots of a group in lanes;
 //! - [`run_loop`]: the bookkeeping shared by every run (steps, recording, plan end);
 //! - [`batch`]: many simulators in lock-step groups on the rayon pool ([`run_batch`]);
 //! - [`start`]: the trimmed start at the plan's first segment.
 
 pub mod batch;
+mod control;
 pub mod group;
 pub mod history;
 pub mod record;

@@ -2,7 +2,7 @@
 //! dynamics ([`Simulator::begin_step`], giving a [`StepStart`]), errors, estimate and record
 //! after it ([`Simulator::end_step`]), with what the next step reuses.
 
-use super::group::step_group;
+use super::group::{LawLanes, step_group};
 use super::record::{StepRecord, kind_code};
 use super::simulator::Simulator;
 use crate::autopilot::{ApOutput, Measured};
@@ -10,6 +10,7 @@ use crate::dynamics::aero::AirLanes;
 use crate::dynamics::{AirData, air4, rotation4};
 use crate::error::{Error, Result};
 use crate::guidance::PathCommand;
+use crate::guidance::follower_cache::{CourseInputs, course_command};
 use crate::lane::isa::{Isa, on_level};
 use crate::lane::{F4, LANES, V3, mat_vec};
 use crate::math;
@@ -201,6 +202,19 @@ pub(super) fn same_bits(a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
         .all(|(p, q)| p.to_bits() == q.to_bits())
 }
 
+/// What a step's start knows of one simulator before the control law
+/// ([`Simulator::sense`]).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Sensed {
+    pub(super) cmd: PathCommand,
+    /// Air data of the state at the step's start in the step's wind.
+    pub(super) air: AirData,
+    /// What the autopilot reads (the true state, or the estimate with sensors).
+    pub(super) m: Measured,
+    /// What the follower's course command needs besides the course.
+    pub(super) course: CourseInputs,
+}
+
 /// What a closed-loop step has worked out before its dynamics step
 /// ([`Simulator::begin_step`]): the rest is [`Simulator::end_step`].
 #[derive(Debug, Clone, Copy)]
@@ -222,7 +236,14 @@ impl Simulator {
         &mut self,
         override_inputs: Option<&dyn Fn(&Inputs) -> Inputs>,
     ) -> Result<StepRecord> {
-        let [ended, ..] = step_group(&mut [&mut *self], &[0], &[override_inputs], false);
+        let mut laws = LawLanes::default();
+        let [ended, ..] = step_group(
+            &mut [&mut *self],
+            &[0],
+            &[override_inputs],
+            false,
+            &mut laws,
+        );
         ended?;
         Ok(*self.last.as_ref().expect("just recorded"))
     }
@@ -279,7 +300,27 @@ impl Simulator {
         air: Option<AirData>,
         override_inputs: Option<&dyn Fn(&Inputs) -> Inputs>,
     ) -> &'s StepStart {
-        let dt = self.dynamics.dt();
+        let mut sensed = None;
+        let sensed = self.sense(&mut sensed, &r_bi, &wind, air);
+        let chi_c = course_command(&sensed.course, sensed.m.chi);
+        let (h_c, va_c) = (sensed.cmd.h_c, sensed.cmd.va_c);
+        let out = self
+            .autopilot
+            .update(chi_c, h_c, va_c, &sensed.m, self.dynamics.dt());
+        self.finish_start(slot, sensed, r_bi, wind, out, override_inputs)
+    }
+
+    /// The part of a step's start before the control law: the path command, the air data
+    /// in the step's `wind` (`air` if given, else as [`air_data_r`] forms them), the
+    /// measurements the law reads and the follower's inputs; written into `slot`.
+    #[inline(always)]
+    pub(super) fn sense<'s>(
+        &mut self,
+        slot: &'s mut Option<Sensed>,
+        r_bi: &Matrix3<f64>,
+        wind: &Vector3<f64>,
+        air: Option<AirData>,
+    ) -> &'s Sensed {
         // With sensors, the guidance and the autopilot read the estimate.
         let pos = match &self.sensing {
             Some(s) => s.position(),
@@ -289,21 +330,41 @@ impl Simulator {
         // What depends on the state alone (attitude, course) was worked out at the end of
         // the previous step for the same state; so were the air data in that step's wind,
         // reused when this step's wind is bitwise the same (always, without gusts).
-        let air_now = |x: &State| air.unwrap_or_else(|| air_data_r(x, &r_bi, &wind));
+        let air_now = |x: &State| air.unwrap_or_else(|| air_data_r(x, r_bi, wind));
         let (kin, air) = match &self.cache {
-            Some(c) if same_bits(&c.wind, &wind) => (c.kin, c.air),
+            Some(c) if same_bits(&c.wind, wind) => (c.kin, c.air),
             Some(c) => (c.kin, air_now(&self.x)),
-            None => (Kinematics::of(&self.x, &r_bi), air_now(&self.x)),
+            None => (Kinematics::of(&self.x, r_bi), air_now(&self.x)),
         };
         let m = match &self.sensing {
             Some(s) => s.measured(),
             None => kin.measured(&self.x, &air),
         };
-        // The follower's command from its cache (line frame, orbit distance).
-        let chi_c = self.guide.course_command(&self.follower, &cmd, &pos, m.chi);
+        // The follower's inputs from its cache (line frame, orbit distance).
+        let course = self.guide.course_inputs(&self.follower, &cmd, &pos);
         self.autopilot
             .set_segment(cmd.index, self.manager.imaging_line());
-        let out = self.autopilot.update(chi_c, cmd.h_c, cmd.va_c, &m, dt);
+        slot.insert(Sensed {
+            cmd,
+            air,
+            m,
+            course,
+        })
+    }
+
+    /// The part of a step's start after the control law's output `out`: the override
+    /// (`override_inputs`), the servos; written into `slot` with what [`Simulator::sense`]
+    /// gave.
+    #[inline(always)]
+    pub(super) fn finish_start<'s>(
+        &mut self,
+        slot: &'s mut Option<StepStart>,
+        sensed: &Sensed,
+        r_bi: Matrix3<f64>,
+        wind: Vector3<f64>,
+        out: ApOutput,
+        override_inputs: Option<&dyn Fn(&Inputs) -> Inputs>,
+    ) -> &'s StepStart {
         let inputs = match override_inputs {
             Some(f) => f(&out.inputs),
             None => out.inputs,
@@ -315,10 +376,10 @@ impl Simulator {
             None => inputs,
         };
         slot.insert(StepStart {
-            cmd,
+            cmd: sensed.cmd,
             r_bi,
             wind,
-            air,
+            air: sensed.air,
             out,
             inputs,
         })

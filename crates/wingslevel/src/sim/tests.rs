@@ -263,6 +263,113 @@ mod single_and_batch {
     }
 }
 
+mod autopilots_in_lanes {
+    use super::*;
+    use crate::autopilot::{
+        AotcRudder, Autopilot, AutopilotConfig, Gains, SlewConfig, SurveyConfig,
+    };
+    use crate::guidance::plans::{Direction, FigureEight, Rectangle};
+
+    /// Eight different autopilots (every switch of the law: AOTC with the yaw damper and
+    /// with the sideslip hold, RATC with slewing and attenuation, a blend with course and
+    /// moment compensation, a roll integrator, the survey supervisor) in gusts on a
+    /// rectangle and a figure-eight (lines, fillets and orbits, the lanes of a group on
+    /// different segment kinds as they switch at different times).
+    fn fleet() -> Vec<Simulator> {
+        let rect = Rectangle {
+            repeat: true,
+            direction: Direction::CounterClockwise,
+            ..Default::default()
+        }
+        .plan()
+        .unwrap();
+        let eight = FigureEight::default().plan().unwrap();
+        let hold = AutopilotConfig {
+            aotc_rudder: AotcRudder::SideslipHold,
+            ..AutopilotConfig::aotc()
+        };
+        let cfgs = [
+            AutopilotConfig::aotc(),
+            hold,
+            AutopilotConfig {
+                slew: Some(SlewConfig::new(0.3, 0.5).unwrap()),
+                ..AutopilotConfig::ratc()
+            },
+            AutopilotConfig {
+                course_compensation: true,
+                moment_compensation: true,
+                ..AutopilotConfig::blended(0.4).unwrap()
+            },
+            AutopilotConfig::ratc(),
+            hold,
+            AutopilotConfig {
+                slew: Some(SlewConfig::new(0.5, 0.0).unwrap()),
+                ..hold
+            },
+            AutopilotConfig {
+                moment_compensation: true,
+                ..AutopilotConfig::ratc()
+            },
+        ];
+        cfgs.iter()
+            .enumerate()
+            .map(|(i, &cfg)| {
+                let plan = if i % 2 == 0 { &rect } else { &eight };
+                let mut s = designed_sim(0.01, cfg, plan, light_gusts(i as u64), i as u64);
+                if i == 4 {
+                    let g = *s.autopilot().gains();
+                    let roll_ki = 0.3 * g.roll_kp;
+                    s.set_gains(Gains { roll_ki, ..g }).unwrap();
+                }
+                if i == 5 {
+                    let ap: Autopilot = s.autopilot().clone();
+                    let ap = ap.with_survey(SurveyConfig::default()).unwrap();
+                    s.set_autopilot(ap, false);
+                }
+                s
+            })
+            .collect()
+    }
+
+    /// The followers' and autopilots' lanes change no bit: each flight of a lock-step batch
+    /// (two groups of four) equals the simulator's own run, on 1 and 2 threads.
+    #[test]
+    fn mixed_autopilots_in_groups_are_bit_identical_to_single_runs() {
+        let single: Vec<_> = fleet()
+            .into_iter()
+            .map(|mut s| s.run(60.0, true, 1).unwrap())
+            .collect();
+        // the flights differ from one another (the switches act)
+        for i in 1..single.len() {
+            assert_ne!(history_bits(&single[i].0), history_bits(&single[i - 1].0));
+        }
+        for threads in [1, 2] {
+            let mut sims = fleet();
+            let batch = thread_pool(threads).install(|| run_batch(&mut sims, 60.0, true, 1));
+            for (i, (b, s)) in batch.iter().zip(&single).enumerate() {
+                let (hb, eb) = b.as_ref().unwrap();
+                assert_eq!(eb, &s.1, "run {i}");
+                assert_eq!(
+                    history_bits(hb),
+                    history_bits(&s.0),
+                    "run {i}, {threads} thread(s)"
+                );
+            }
+            // the law states were written back: a second run continues alike
+            let again: Vec<_> = sims
+                .iter_mut()
+                .map(|s| s.run(5.0, true, 1).unwrap())
+                .collect();
+            let mut alone = fleet();
+            for (i, s) in alone.iter_mut().enumerate() {
+                s.run(60.0, true, 1).unwrap();
+                let (h, _) = s.run(5.0, true, 1).unwrap();
+                assert_eq!(history_bits(&h), history_bits(&again[i].0), "rerun {i}");
+            }
+        }
+    }
+}
+
 mod sensors {
     use super::*;
     use crate::actuators::{ActuatorConfig, Servo};
