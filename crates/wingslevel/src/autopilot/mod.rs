@@ -145,7 +145,7 @@ impl AutopilotConfig {
 }
 
 /// The measurements the autopilot uses (of one aircraft, or lanes of a group's).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Measured<L = f64> {
     /// Bank, rad.
     pub phi: L,

@@ -13,7 +13,7 @@ use nalgebra::Vector3;
 /// besides the course flown: on a line (`line` = 1) its course and the cross-track
 /// error, on an orbit (`line` = 0) the position from the centre, the distance to it and
 /// the orbit; the follower's gains.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct CourseInputs<L = f64> {
     pub line: L,
     pub chi_q: L,

@@ -36,7 +36,7 @@ macro_rules! lanes_of {
             /// Lane `l` of every field set from `v`, the other lanes kept.
             #[inline(always)]
             pub(crate) fn set_lane(&mut self, l: usize, v: &$name<f64>) {
-                $(self.$field = L::from_fn(|k| if k == l { v.$field } else { self.$field.lane(k) });)*
+                $(self.$field.put(l, v.$field);)*
                 $($(self.$nested.set_lane(l, &v.$nested);)*)?
             }
         }

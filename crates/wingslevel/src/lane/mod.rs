@@ -79,6 +79,8 @@ pub trait Lane:
     fn splat(v: f64) -> Self;
     /// Lane `i` (`i < WIDTH`).
     fn lane(self, i: usize) -> f64;
+    /// Lane `i` set to `v` (`i < WIDTH`), the others kept.
+    fn put(&mut self, i: usize, v: f64);
     /// Lane `i` set to `f(i)`.
     fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
     /// `f` applied to each lane.
@@ -160,6 +162,10 @@ impl Lane for f64 {
     #[inline(always)]
     fn lane(self, _i: usize) -> f64 {
         self
+    }
+    #[inline(always)]
+    fn put(&mut self, _i: usize, v: f64) {
+        *self = v;
     }
     #[inline(always)]
     fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {

@@ -25,6 +25,14 @@ macro_rules! packed {
         #[derive(Debug, Clone, Copy, PartialEq)]
         pub struct $name(pub [f64; $n]);
 
+        impl Default for $name {
+            /// All lanes zero.
+            #[inline(always)]
+            fn default() -> Self {
+                $name([0.0; $n])
+            }
+        }
+
         #[doc = $mdoc]
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
         pub struct $mask(pub [bool; $n]);
@@ -102,6 +110,10 @@ macro_rules! packed {
             #[inline(always)]
             fn lane(self, i: usize) -> f64 {
                 self.0[i]
+            }
+            #[inline(always)]
+            fn put(&mut self, i: usize, v: f64) {
+                self.0[i] = v;
             }
             #[inline(always)]
             fn from_fn(f: impl FnMut(usize) -> f64) -> Self {

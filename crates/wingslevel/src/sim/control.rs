@@ -9,7 +9,7 @@
 //! in the same order, so the commands are bit-identical to that simulator's step alone.
 
 use super::simulator::Simulator;
-use super::step::Sensed;
+use super::step::ControlInputs;
 #[allow(unused_imports)] // doc links
 use crate::autopilot::Autopilot;
 use crate::autopilot::law::{self, Heading, LawOutput, LawSettings, LawState};
@@ -132,28 +132,23 @@ impl LawLanes {
     }
 }
 
-/// The autopilot outputs of the simulators `sims[active[j]]` (at most [`LANES`]), each
-/// sensed as `sensed[j]` ([`Simulator::sense`]), their laws held in `laws` and advanced:
-/// output `j` is that of `sims[active[j]]`, bit-identical to its own step.
+/// The autopilot outputs of the simulators `sims[active[j]]` (at most [`LANES`]) from
+/// their law's `inputs` (lane `j`, written by [`Simulator::sense`]; the lanes beyond the
+/// active ones repeat the first), their laws held in `laws` and advanced: output `j` is
+/// that of `sims[active[j]]`, bit-identical to its own step.
 pub(super) fn control_lanes(
     sims: &mut [&mut Simulator],
     active: &[usize],
-    sensed: &[Option<Sensed>; LANES],
+    inputs: &ControlInputs<F4>,
     laws: &mut LawLanes,
 ) -> [ApOutput; LANES] {
     let n = active.len();
     assert!((1..=LANES).contains(&n));
-    let src = |l: usize| if l < n { l } else { 0 };
-    let sensed: [&Sensed; LANES] =
-        std::array::from_fn(|l| sensed[src(l)].as_ref().expect("sensed"));
-    let m = Measured::<F4>::gather(|l| &sensed[l].m);
-    let course = CourseInputs::<F4>::gather(|l| &sensed[l].course);
-    let h_c = F4(std::array::from_fn(|l| sensed[l].cmd.h_c));
-    let va_c = F4(std::array::from_fn(|l| sensed[l].cmd.va_c));
     let isa = isa::active();
+    let (m, course) = (&inputs.m, &inputs.course);
     let held = laws.hold(sims, active);
     let (law, st, dt) = (&held.law, &mut held.st, held.dt);
-    let heading = head_on(isa, law, st, &m, &course, dt);
+    let heading = head_on(isa, law, st, m, course, dt);
     // The survey supervisors' rudder shares, aircraft by aircraft.
     let mut kappa = law.kappa;
     for (j, &i) in active.iter().enumerate() {
@@ -164,6 +159,7 @@ pub(super) fn control_lanes(
             st.set_lane(j, &own);
         }
     }
-    let out = tail_on(isa, law, st, &m, &heading, kappa, h_c, va_c, dt);
+    let (h_c, va_c) = (inputs.h_c, inputs.va_c);
+    let out = tail_on(isa, law, st, m, &heading, kappa, h_c, va_c, dt);
     std::array::from_fn(|j| out.lane(j).into())
 }

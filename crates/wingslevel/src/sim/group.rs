@@ -21,9 +21,10 @@ use super::control::control_lanes;
 use super::history::History;
 use super::run_loop::{RunEnd, RunLoop};
 use super::simulator::Simulator;
-use super::step::{Sensed, StepEnd, StepStart};
-use crate::dynamics::{Air4, Dynamics, air4_on};
+use super::step::{ControlInputs, StepEnd, StepStart};
+use crate::dynamics::{Air4, AirData, Dynamics, air4_on};
 use crate::error::Result;
+use crate::guidance::PathCommand;
 use crate::lane::{F4, LANES, V3, isa};
 use crate::state::{Inputs, State};
 use crate::wind::WindModel;
@@ -120,17 +121,23 @@ pub fn step_group(
     let air_lanes = winds.map(|_| air4_on(isa::active(), &x, &r, &w));
     // Guidance and sensing per simulator, the followers and autopilots in lanes, then
     // the overrides and servos per simulator.
-    // (Written in place: returned by value, each was copied twice.)
-    let mut sensed = [None::<Sensed>; LANES];
+    // (The law's inputs written straight into lanes: gathered from per-simulator copies,
+    // they cost a copy and a gather each.)
+    let mut inputs = ControlInputs::<F4>::default();
+    let mut sensed = [None::<(PathCommand, AirData)>; LANES];
     for (j, &i) in active.iter().enumerate() {
         let air = air_lanes.as_ref().map(|a| a.lane(j));
-        sims[i].sense(&mut sensed[j], &r_bi[j], &wind[j], air);
+        sensed[j] = Some(sims[i].sense(&mut inputs, j, &r_bi[j], &wind[j], air));
     }
-    let outs = control_lanes(sims, active, &sensed, laws);
+    for l in n..LANES {
+        let first = inputs.lane(0);
+        inputs.set_lane(l, &first);
+    }
+    let outs = control_lanes(sims, active, &inputs, laws);
     let mut starts = [None::<StepStart>; LANES];
     for (j, &i) in active.iter().enumerate() {
-        let s = sensed[j].as_ref().expect("sensed");
-        sims[i].finish_start(&mut starts[j], s, r_bi[j], wind[j], outs[j], over(j));
+        let (cmd, air) = sensed[j].expect("sensed");
+        sims[i].finish_start(&mut starts[j], cmd, air, r_bi[j], wind[j], outs[j], over(j));
     }
     let start = |l: usize| starts[src(l)].as_ref().expect("begun");
     let u: [F4; 4] =

@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::guidance::PathCommand;
 use crate::guidance::follower_cache::{CourseInputs, course_command};
 use crate::lane::isa::{Isa, on_level};
-use crate::lane::{F4, LANES, V3, mat_vec};
+use crate::lane::{F4, LANES, Lane, V3, lanes_of, mat_vec};
 use crate::math;
 use crate::state::{self, EulerArguments, Inputs, State};
 use nalgebra::{Matrix3, Vector3};
@@ -202,18 +202,20 @@ pub(super) fn same_bits(a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
         .all(|(p, q)| p.to_bits() == q.to_bits())
 }
 
-/// What a step's start knows of one simulator before the control law
-/// ([`Simulator::sense`]).
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Sensed {
-    pub(super) cmd: PathCommand,
-    /// Air data of the state at the step's start in the step's wind.
-    pub(super) air: AirData,
-    /// What the autopilot reads (the true state, or the estimate with sensors).
-    pub(super) m: Measured,
-    /// What the follower's course command needs besides the course.
-    pub(super) course: CourseInputs,
+/// What the control law reads of the simulators of a step, lane by lane (each lane written
+/// by [`Simulator::sense`]): the measurements, the follower's inputs, and the altitude and
+/// airspeed commands.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct ControlInputs<L = f64> {
+    pub(crate) m: Measured<L>,
+    pub(crate) course: CourseInputs<L>,
+    pub(crate) h_c: L,
+    pub(crate) va_c: L,
 }
+lanes_of!(ControlInputs { h_c, va_c } nested {
+    m: Measured,
+    course: CourseInputs,
+});
 
 /// What a closed-loop step has worked out before its dynamics step
 /// ([`Simulator::begin_step`]): the rest is [`Simulator::end_step`].
@@ -300,27 +302,29 @@ impl Simulator {
         air: Option<AirData>,
         override_inputs: Option<&dyn Fn(&Inputs) -> Inputs>,
     ) -> &'s StepStart {
-        let mut sensed = None;
-        let sensed = self.sense(&mut sensed, &r_bi, &wind, air);
-        let chi_c = course_command(&sensed.course, sensed.m.chi);
-        let (h_c, va_c) = (sensed.cmd.h_c, sensed.cmd.va_c);
+        let mut inputs = ControlInputs::<f64>::default();
+        let (cmd, air) = self.sense(&mut inputs, 0, &r_bi, &wind, air);
+        let chi_c = course_command(&inputs.course, inputs.m.chi);
+        let (h_c, va_c) = (inputs.h_c, inputs.va_c);
         let out = self
             .autopilot
-            .update(chi_c, h_c, va_c, &sensed.m, self.dynamics.dt());
-        self.finish_start(slot, sensed, r_bi, wind, out, override_inputs)
+            .update(chi_c, h_c, va_c, &inputs.m, self.dynamics.dt());
+        self.finish_start(slot, cmd, air, r_bi, wind, out, override_inputs)
     }
 
-    /// The part of a step's start before the control law: the path command, the air data
-    /// in the step's `wind` (`air` if given, else as [`air_data_r`] forms them), the
-    /// measurements the law reads and the follower's inputs; written into `slot`.
+    /// The part of a step's start before the control law: the path command and the air
+    /// data in the step's `wind` (`air` if given, else as [`air_data_r`] forms them),
+    /// returned; the measurements the law reads, the follower's inputs and the commands,
+    /// written into lane `j` of `inputs`.
     #[inline(always)]
-    pub(super) fn sense<'s>(
+    pub(super) fn sense<L: Lane>(
         &mut self,
-        slot: &'s mut Option<Sensed>,
+        inputs: &mut ControlInputs<L>,
+        j: usize,
         r_bi: &Matrix3<f64>,
         wind: &Vector3<f64>,
         air: Option<AirData>,
-    ) -> &'s Sensed {
+    ) -> (PathCommand, AirData) {
         // With sensors, the guidance and the autopilot read the estimate.
         let pos = match &self.sensing {
             Some(s) => s.position(),
@@ -340,26 +344,27 @@ impl Simulator {
             Some(s) => s.measured(),
             None => kin.measured(&self.x, &air),
         };
+        inputs.m.set_lane(j, &m);
         // The follower's inputs from its cache (line frame, orbit distance).
         let course = self.guide.course_inputs(&self.follower, &cmd, &pos);
+        inputs.course.set_lane(j, &course);
+        inputs.h_c.put(j, cmd.h_c);
+        inputs.va_c.put(j, cmd.va_c);
         self.autopilot
             .set_segment(cmd.index, self.manager.imaging_line());
-        slot.insert(Sensed {
-            cmd,
-            air,
-            m,
-            course,
-        })
+        (cmd, air)
     }
 
     /// The part of a step's start after the control law's output `out`: the override
-    /// (`override_inputs`), the servos; written into `slot` with what [`Simulator::sense`]
-    /// gave.
+    /// (`override_inputs`), the servos; written into `slot` with the path command `cmd` and
+    /// the air data `air` that [`Simulator::sense`] gave.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub(super) fn finish_start<'s>(
         &mut self,
         slot: &'s mut Option<StepStart>,
-        sensed: &Sensed,
+        cmd: PathCommand,
+        air: AirData,
         r_bi: Matrix3<f64>,
         wind: Vector3<f64>,
         out: ApOutput,
@@ -376,10 +381,10 @@ impl Simulator {
             None => inputs,
         };
         slot.insert(StepStart {
-            cmd: sensed.cmd,
+            cmd,
             r_bi,
             wind,
-            air: sensed.air,
+            air,
             out,
             inputs,
         })
