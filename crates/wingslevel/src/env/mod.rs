@@ -1,6 +1,6 @@
 //! Reinforcement-learning environment core: the `ImageSurvey` task (fly a plan so that a
 //! belly camera's image centre stays on the desired track) as observation, reward,
-//! termination and action mapping on top of [`Simulator`], and a batched [`step_many`].
+//! termination and action mapping on top of [`Simulator`](crate::sim::Simulator), and a batched [`step_many`].
 //!
 //! Pure Rust; the Python binding (`wingslevel.envs`) only converts arrays. Random numbers
 //! (gust seed, initial perturbations) are drawn by the caller and passed in as

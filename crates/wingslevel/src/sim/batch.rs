@@ -1,4 +1,4 @@
-//! Many simulators at once: lock-step groups of [`LANES`] ([`fly_group`]) spread over the
+//! Many simulators at once: lock-step groups of [`LANES`] (`fly_group`) spread over the
 //! rayon pool ([`run_batch`]).
 
 use super::group::fly_group;
@@ -54,7 +54,7 @@ pub fn run_batch_refs(
     run_batch_stoppable(sims, duration, stop_at_plan_end, record_every, &NEVER)
 }
 
-/// [`run_batch_refs`] whose runs end with [`Error::Interrupted`] soon after `stop` is set.
+/// [`run_batch_refs`] whose runs end with [`Error::Interrupted`](crate::error::Error::Interrupted) soon after `stop` is set.
 pub fn run_batch_stoppable(
     sims: &mut [&mut Simulator],
     duration: f64,

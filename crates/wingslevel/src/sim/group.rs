@@ -1,18 +1,18 @@
 //! The one closed-loop step, over a group of up to [`LANES`] simulators ([`step_group`]),
-//! and the run of such a group ([`fly_group`]).
+//! and the run of such a group (`fly_group`).
 //!
 //! Every closed-loop step in the crate is made here: [`Simulator::step_with`] and
 //! [`Simulator::run`] are groups of one, [`super::run_batch`] flies groups of [`LANES`],
 //! and the environments ([`crate::env`]) step their groups through it too. For each
 //! simulator the step is: guidance (path manager, follower with its cache), sensors and
-//! estimator, autopilot, input override, servos and wind ([`Simulator::begin_step`]); the
-//! RK4; then errors, estimate and record ([`Simulator::end_step`]). When two or more
+//! estimator, autopilot, input override, servos and wind (`Simulator::begin_step`); the
+//! RK4; then errors, estimate and record (`Simulator::end_step`). When two or more
 //! simulators of the group fly the same aircraft with the same step, the Dryden gusts
-//! ([`WindModel::sample_lanes`], in the usual case of short normalised steps), the
+//! (`WindModel::sample_lanes`, in the usual case of short normalised steps), the
 //! followers' course commands and the autopilots' law (`control`, the law's settings and
 //! states held in lanes across the steps, [`LawLanes`]) and the RK4s (with the rotation,
 //! kinematics and air data of the new states) are made in lanes
-//! ([`Dynamics::step4_from`], bit-identical lane by lane to [`Dynamics::step_from`]), else
+//! (`Dynamics::step4_from`, bit-identical lane by lane to [`Dynamics::step_from`]), else
 //! one by one; the path manager's switching, the sensors and the survey supervisor stay
 //! per simulator. Which path runs never changes a bit of the result.
 

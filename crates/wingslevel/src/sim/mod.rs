@@ -4,10 +4,10 @@
 //! - [`record`]: what one step knows ([`StepRecord`]);
 //! - [`history`]: the column store of a flight ([`History`]);
 //! - [`simulator`]: one aircraft's simulator ([`Simulator`]) and its runs;
-//! - [`step`]: the closed-loop step of one simulator, before and after its dynamics;
+//! - `step`: the closed-loop step of one simulator, before and after its dynamics;
 //! - [`group`]: the one closed-loop step over a group of lanes, and a group's run;
 //! - `control`: the followers and autopilots of a group in lanes;
-//! - [`run_loop`]: the bookkeeping shared by every run (steps, recording, plan end);
+//! - `run_loop`: the bookkeeping shared by every run (steps, recording, plan end);
 //! - [`batch`]: many simulators in lock-step groups on the rayon pool ([`run_batch`]);
 //! - [`start`]: the trimmed start at the plan's first segment.
 

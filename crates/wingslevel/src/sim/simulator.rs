@@ -271,8 +271,8 @@ impl Simulator {
         self.run_stoppable(duration, stop_at_plan_end, record_every, &NEVER)
     }
 
-    /// [`Simulator::run`] that ends with [`Error::Interrupted`] soon after `stop` is set
-    /// (it is looked at every [`CHECK_EVERY`] steps).
+    /// [`Simulator::run`] that ends with [`Error::Interrupted`](crate::error::Error::Interrupted) soon after `stop` is set
+    /// (it is looked at every [`CHECK_EVERY`](crate::stop::CHECK_EVERY) steps).
     pub fn run_stoppable(
         &mut self,
         duration: f64,
