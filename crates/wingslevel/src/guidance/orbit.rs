@@ -36,24 +36,8 @@ pub fn orbit_course_command(
     chi: f64,
     k_orbit: f64,
 ) -> f64 {
+    let (dn, de) = (pos.x - center.x, pos.y - center.y);
     let d = centre_distance(center, pos);
-    orbit_course_command_d(center, radius, lambda, pos, d, chi, k_orbit)
-}
-
-/// [`orbit_course_command`] with the horizontal distance `d` from `pos` to the centre
-/// already known ([`centre_distance`]).
-#[inline]
-pub(crate) fn orbit_course_command_d(
-    center: &Vector3<f64>,
-    radius: f64,
-    lambda: f64,
-    pos: &Vector3<f64>,
-    d: f64,
-    chi: f64,
-    k_orbit: f64,
-) -> f64 {
-    let dn = pos.x - center.x;
-    let de = pos.y - center.y;
     orbit_course(dn, de, d, radius, lambda, chi, k_orbit)
 }
 
