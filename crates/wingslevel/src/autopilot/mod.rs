@@ -226,7 +226,6 @@ pub struct ApOutput {
 /// A lateral + longitudinal autopilot with its integrator and filter states.
 #[derive(Debug, Clone)]
 pub struct Autopilot {
-    gains: Gains,
     cfg: AutopilotConfig,
     /// Gains, limits, trim and switches in the form the law reads ([`law`]).
     law: LawSettings,
@@ -270,7 +269,6 @@ impl Autopilot {
             compensation,
         );
         Ok(Autopilot {
-            gains,
             cfg,
             law,
             state: LawState::zero(trim.inputs.delta_r),
@@ -330,7 +328,7 @@ impl Autopilot {
 
     /// The gains in use.
     pub fn gains(&self) -> &Gains {
-        &self.gains
+        &self.law.gains
     }
 
     /// The settings in use.
@@ -343,7 +341,6 @@ impl Autopilot {
     /// `ki_new * integral` (the stored integral of the error is kept, not rescaled).
     pub fn set_gains(&mut self, gains: Gains) -> Result<()> {
         gains.validate()?;
-        self.gains = gains;
         self.law.gains = gains;
         Ok(())
     }
@@ -485,10 +482,10 @@ mod tests {
             ..AutopilotConfig::ratc()
         };
         let mut ap = Autopilot::design(&dynm, 25.0, &DesignSpec::default(), cfg).unwrap();
-        let roll_ki = 0.5 * ap.gains.roll_kp;
+        let roll_ki = 0.5 * ap.gains().roll_kp;
         ap.set_gains(Gains {
             roll_ki,
-            ..ap.gains
+            ..*ap.gains()
         })
         .unwrap();
         let (trim_a, max_a) = (ap.law.trim_delta_a, ap.law.delta_a_max);
