@@ -15,6 +15,24 @@ use crate::trim::trim;
 use crate::wind::WindModel;
 use nalgebra::Vector3;
 
+/// Every batch run `batch[i]` ended as the single run `single[i]` and recorded the same
+/// bits (`threads`: for the message).
+fn assert_runs_equal(
+    batch: &[crate::error::Result<(History, RunEnd)>],
+    single: &[(History, RunEnd)],
+    threads: usize,
+) {
+    for (i, (b, s)) in batch.iter().zip(single).enumerate() {
+        let (hb, eb) = b.as_ref().unwrap();
+        assert_eq!(eb, &s.1, "run {i}");
+        assert_eq!(
+            history_bits(hb),
+            history_bits(&s.0),
+            "run {i}, {threads} thread(s)"
+        );
+    }
+}
+
 mod single_and_batch {
     use super::*;
     use crate::autopilot::AutopilotConfig;
@@ -203,15 +221,7 @@ mod single_and_batch {
             let pool = thread_pool(threads);
             let mut sims = make();
             let batch = pool.install(|| run_batch(&mut sims, 20.0, true, 2));
-            for (i, (b, s)) in batch.iter().zip(&single).enumerate() {
-                let (hb, eb) = b.as_ref().unwrap();
-                assert_eq!(eb, &s.1, "run {i}");
-                assert_eq!(
-                    history_bits(hb),
-                    history_bits(&s.0),
-                    "run {i}, {threads} thread(s)"
-                );
-            }
+            assert_runs_equal(&batch, &single, threads);
         }
     }
 
@@ -346,15 +356,7 @@ mod autopilots_in_lanes {
         for threads in [1, 2] {
             let mut sims = fleet();
             let batch = thread_pool(threads).install(|| run_batch(&mut sims, 60.0, true, 1));
-            for (i, (b, s)) in batch.iter().zip(&single).enumerate() {
-                let (hb, eb) = b.as_ref().unwrap();
-                assert_eq!(eb, &s.1, "run {i}");
-                assert_eq!(
-                    history_bits(hb),
-                    history_bits(&s.0),
-                    "run {i}, {threads} thread(s)"
-                );
-            }
+            assert_runs_equal(&batch, &single, threads);
             // the law states were written back: a second run continues alike
             let again: Vec<_> = sims
                 .iter_mut()
