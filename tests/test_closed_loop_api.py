@@ -3,7 +3,9 @@ layout, determinism and bad input."""
 
 from __future__ import annotations
 
+import copy
 import dataclasses
+import pickle
 
 import numpy as np
 import pytest
@@ -99,6 +101,38 @@ def test_batch_results_equal_single_runs_field_by_field(
             else:
                 assert got == want, f.name
     assert wl.run_batch([], duration, until_plan_end, every) == []
+
+
+def test_batch_results_pickle_and_copy_as_plain_single_flights(aerosonde: wl.Aircraft) -> None:
+    """Short batch histories share stacked columns; a result pickled or copied holds only
+    its own flight, as a plain FlightResult equal field by field."""
+    sims = [
+        wl.Simulator(aerosonde, wl.autopilots.aotc(), wl.plans.circle(turns=None), None)
+        for _ in range(16)
+    ]
+    batch = wl.run_batch(sims, 2.0, record_every=1)
+    one = batch[3]
+    own = sum(getattr(one, k).nbytes for k in ("t", "state", "inputs", "euler", "commands"))
+    blob = pickle.dumps(one)
+    assert len(blob) < 3 * own  # not the 16 flights' columns
+    for copy_ in (pickle.loads(blob), copy.deepcopy(one), copy.copy(one)):
+        assert type(copy_) is wl.FlightResult
+        for f in dataclasses.fields(wl.FlightResult):
+            got, want = getattr(copy_, f.name), getattr(one, f.name)
+            if isinstance(want, np.ndarray):
+                np.testing.assert_array_equal(got, want, err_msg=f.name)
+            else:
+                assert got == want, f.name
+    # fields can be set and replaced as on any FlightResult
+    changed = dataclasses.replace(one, end="duration", autopilot="mine")
+    assert changed.autopilot == "mine"
+    np.testing.assert_array_equal(changed.state, one.state)
+    one.autopilot = "renamed"
+    assert one.autopilot == "renamed" and batch[4].autopilot != "renamed"
+    # each flight's arrays are its own rows, and its segments list its own copy
+    assert one.t.shape == (200,) and batch[4].state.shape == (200, 13)
+    one.segments.clear()
+    assert wl.run_batch([sims[3]], 0.1)[0].segments
 
 
 def test_user_gains_are_accepted(aerosonde: wl.Aircraft) -> None:

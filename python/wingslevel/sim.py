@@ -6,8 +6,8 @@ Rust; Python sets a run up and reads whole arrays back.
 
 from __future__ import annotations
 
-import itertools
-from collections.abc import Iterable, Sequence
+import dataclasses
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -793,11 +793,29 @@ def run_batch(
     cores = [s._core for s in simulators]
     if len({id(c) for c in cores}) != len(cores):
         raise ArgumentError("`simulators` must not contain the same simulator twice")
-    t0s = [c.time for c in cores]
-    results = _run_batch(simulators, cores, duration, until_plan_end, record_every, progress)
-    for r, c, t0 in zip(results, cores, t0s, strict=True):
-        r.events = _events_since(c, t0)
-    return results
+    # Flights with sensors come as per-flight dicts with their estimated columns; the
+    # others as stacked columns when their histories are short.
+    fly = (
+        _core.run_batch
+        if any(s._sensors != "ideal" for s in simulators)
+        else _core.run_batch_stacked
+    )
+    if not progress:
+        return _flights(simulators, fly(cores, duration, until_plan_end, record_every))
+    from tqdm.auto import tqdm
+
+    out: list[FlightResult] = []
+    chunk = 8
+    with tqdm(total=len(cores), desc="flights", unit="flight") as bar:
+        for i in range(0, len(cores), chunk):
+            part = cores[i : i + chunk]
+            out.extend(
+                _flights(
+                    simulators[i : i + chunk], fly(part, duration, until_plan_end, record_every)
+                )
+            )
+            bar.update(len(part))
+    return out
 
 
 def _events_since(core: Any, t0: float) -> list[dict[str, Any]]:
@@ -805,51 +823,141 @@ def _events_since(core: Any, t0: float) -> list[dict[str, Any]]:
     return [dict(e) for e in core.events() if e["t_s"] >= t0]
 
 
-def _run_batch(
-    simulators: Sequence[Simulator],
-    cores: list[Any],
-    duration: float,
-    until_plan_end: bool,
-    record_every: int,
-    progress: bool,
+def _flights(
+    simulators: Sequence[Simulator], out: dict[str, Any] | list[dict[str, Any]]
 ) -> list[FlightResult]:
-    """The flights of :func:`run_batch` (without their events)."""
-    if any(s._sensors != "ideal" for s in simulators):
-        # the estimated columns come with the per-flight histories
-        dicts = _core.run_batch(cores, duration, until_plan_end, record_every)
-        return [
-            FlightResult._from_core(
-                d, c.autopilot_name, c.plan_label, c.aircraft_name, list(s._segments)
-            )
-            for d, c, s in zip(dicts, cores, simulators, strict=True)
-        ]
-    if progress:
-        from tqdm.auto import tqdm
+    """The results of ``_core.run_batch_stacked`` for ``simulators``.
 
-        out = []
-        chunk = 8
-        with tqdm(total=len(cores), desc="flights", unit="flight") as bar:
-            for i in range(0, len(cores), chunk):
-                part = cores[i : i + chunk]
-                out.extend(
-                    _unstack(_core.run_batch_stacked(part, duration, until_plan_end, record_every))
-                )
-                bar.update(len(part))
-    else:
-        out = _unstack(_core.run_batch_stacked(cores, duration, until_plan_end, record_every))
-    return [
-        FlightResult(  # type: ignore[call-arg,misc]
-            *cols,
-            end,
-            c.autopilot_name,
-            c.plan_label,
-            c.aircraft_name,
-            list(names),
-            list(s._segments),
-            beta_est=beta_est,
-        )
-        for (cols, end, names, beta_est), c, s in zip(out, cores, simulators, strict=True)
-    ]
+    Per-flight dicts (long histories, or flights with sensors) become
+    :class:`FlightResult` objects at once; stacked columns become results that cut their
+    arrays from the shared columns when first read (:class:`_StackedFlightResult`).
+    """
+    if isinstance(out, list):
+        results = []
+        for d, s in zip(out, simulators, strict=True):
+            c = s._core
+            r = FlightResult._from_core(
+                d, c.autopilot_name, c.plan_label, c.aircraft_name, s._segments
+            )
+            r.events = d["events"]
+            results.append(r)
+        return results
+    stack = _Stack(out, [s._segments for s in simulators])
+    new = object.__new__
+    results = []
+    for i in range(len(stack.ends)):
+        r = new(_StackedFlightResult)
+        r.__dict__ = {"_stack": stack, "_i": i}
+        results.append(r)
+    return results
+
+
+class _Stack:
+    """The stacked columns of one ``_core.run_batch_stacked`` call, shared by its flights.
+
+    Flight ``i`` owns rows ``offsets[i]:offsets[i + 1]`` of each column; its arrays are
+    views of them (no copies), so they keep the whole column alive.
+    """
+
+    __slots__ = (
+        "aircraft",
+        "autopilots",
+        "columns",
+        "command_names",
+        "ends",
+        "events",
+        "offsets",
+        "per",
+        "plans",
+        "segments",
+    )
+
+    def __init__(self, out: dict[str, Any], segments: list[list[dict[str, Any]]]) -> None:
+        self.columns = {k: out[k] for k in (*HISTORY_COLUMNS, "beta_est")}
+        self.offsets: list[int] = out["offsets"]
+        self.per: int | None = out["per_flight"]
+        self.ends: list[str] = out["ends"]
+        self.command_names: list[str] = out["command_names"]
+        self.autopilots: list[str] = out["autopilot_names"]
+        self.plans: list[str] = out["plan_labels"]
+        self.aircraft: list[str] = out["aircraft_names"]
+        self.events: list[list[dict[str, Any]]] = out["events"]
+        self.segments = segments
+
+    def rows(self, name: str, i: int) -> Any:
+        """Flight ``i``'s rows of column ``name`` (a view)."""
+        if self.per is not None:
+            a = i * self.per
+            return self.columns[name][a : a + self.per]
+        return self.columns[name][self.offsets[i] : self.offsets[i + 1]]
+
+
+class _Lazy:
+    """A field of a :class:`_StackedFlightResult`, computed on first read and then kept
+    in the instance (a non-data descriptor: the kept value shadows it)."""
+
+    __slots__ = ("get", "name")
+
+    def __init__(self, name: str, get: Callable[[_Stack, int, FlightResult], Any]) -> None:
+        self.name = name
+        self.get = get
+
+    def __get__(self, obj: Any, objtype: type | None = None) -> Any:
+        if obj is None:
+            return self
+        value = self.get(obj.__dict__["_stack"], obj.__dict__["_i"], obj)
+        obj.__dict__[self.name] = value
+        return value
+
+
+class _StackedFlightResult(FlightResult):
+    """A :class:`FlightResult` of :func:`run_batch` whose arrays are cut from the batch's
+    stacked columns when first read (a batch of thousands of short flights then builds no
+    per-flight arrays that nobody reads). It behaves as a :class:`FlightResult`, and
+    pickles and copies as one with every field filled in.
+    """
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickle (and copy) as a plain :class:`FlightResult` holding only this flight."""
+        return (_plain_flight_result, ({f: getattr(self, f) for f in _FIELDS},))
+
+
+def _rows(name: str) -> Callable[[_Stack, int, FlightResult], Any]:
+    return lambda st, i, _r: st.rows(name, i)
+
+
+#: How each field of a :class:`_StackedFlightResult` is found: a view of the stacked
+#: column, the batch's per-flight lists, and for ideal sensors the estimate is the truth
+#: (as :meth:`FlightResult.__post_init__` sets it).
+_STACKED_FIELDS: dict[str, Callable[[_Stack, int, FlightResult], Any]] = {
+    **{k: _rows(k) for k in (*HISTORY_COLUMNS, "beta_est")},
+    "end": lambda st, i, _r: st.ends[i],
+    "autopilot": lambda st, i, _r: st.autopilots[i],
+    "plan": lambda st, i, _r: st.plans[i],
+    "aircraft": lambda st, i, _r: st.aircraft[i],
+    "command_names": lambda st, _i, _r: list(st.command_names),
+    "segments": lambda st, i, _r: list(st.segments[i]),
+    "events": lambda st, i, _r: st.events[i],
+    "est_euler": lambda _st, _i, r: r.euler,
+    "est_chi": lambda _st, _i, r: r.chi,
+    "est_position": lambda _st, _i, r: r.state[:, :3],
+    "est_va": lambda _st, _i, r: r.va,
+    "est_beta": lambda _st, _i, r: r.beta,
+    "est_lateral_error": lambda _st, _i, r: r.lateral_error,
+}
+for _name, _get in _STACKED_FIELDS.items():
+    setattr(_StackedFlightResult, _name, _Lazy(_name, _get))
+
+
+def _plain_flight_result(fields: dict[str, Any]) -> FlightResult:
+    """Unpickle a :class:`_StackedFlightResult` as a :class:`FlightResult`."""
+    r = object.__new__(FlightResult)
+    r.__dict__.update(fields)
+    return r
+
+
+_FIELDS = tuple(f.name for f in dataclasses.fields(FlightResult))
+assert set(_FIELDS) == set(_STACKED_FIELDS), "every field of a stacked result is found"
 
 
 #: What a second thread meets when it uses a Simulator that is flying (the binding's runs
@@ -858,40 +966,3 @@ _IN_USE = (
     "this Simulator is in use by another thread (a Simulator flies one run at a time and is "
     "not shared between threads: build one per thread, or fly many with wingslevel.run_batch)"
 )
-
-
-#: The columns of a flight's history as ``_core`` names them, in the order of the first
-#: fields of :class:`FlightResult`.
-_COLUMNS = HISTORY_COLUMNS
-
-
-def _unstack(
-    out: dict[str, Any] | list[dict[str, Any]],
-) -> list[tuple[tuple[Any, ...], str, list[str], Any]]:
-    """``(columns, end, command_names, beta_est)`` per flight from
-    ``_core.run_batch_stacked``.
-
-    Stacked columns are cut into views per flight (no copies): flight ``i`` owns rows
-    ``offsets[i]:offsets[i + 1]`` of each column (its views keep the whole column alive).
-    Long histories come as per-flight dicts (as from ``_core.run_batch``) instead.
-    """
-    if isinstance(out, list):
-        return [
-            (tuple(d[k] for k in _COLUMNS), d["end"], d["command_names"], d["beta_est"])
-            for d in out
-        ]
-    offsets: list[int] = out["offsets"]
-    ends: list[str] = out["ends"]
-    names: list[str] = out["command_names"]
-    per: int | None = out["per_flight"]
-    n = len(ends)
-    cols = [out[k] for k in (*_COLUMNS, "beta_est")]
-    if per is not None and n >= 8:
-        # Equal lengths: one reshape per column, iterated at C speed into views (for a
-        # few flights plain slices are cheaper).
-        parts: Iterable[tuple[Any, ...]] = zip(
-            *(list(c.reshape((n, per, *c.shape[1:]))) for c in cols), strict=True
-        )
-    else:
-        parts = (tuple(c[a:b] for c in cols) for a, b in itertools.pairwise(offsets))
-    return [(p[:-1], e, names, p[-1]) for p, e in zip(parts, ends, strict=True)]

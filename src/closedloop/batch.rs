@@ -4,7 +4,7 @@
 use super::simulator::{PySimulator, end_name, history_to_dict};
 use crate::errors::BindError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList, PyString};
 use wingslevel::Error;
 use wingslevel::sim::{History, RunEnd, Simulator};
 
@@ -53,6 +53,8 @@ fn stack_histories<'py>(
 /// [`run_batch`] with the results stacked (see [`stack_histories`]) when the histories are
 /// short (mean at most [`STACK_MAX_MEAN_SAMPLES`] samples), else the list of per-flight
 /// dicts of [`run_batch`]; `wingslevel.run_batch` slices the stacked columns per flight.
+/// The stacked dict also holds, per flight, the `autopilot_names`, `plan_labels` and
+/// `aircraft_names` of the simulators and their survey `events` from this run.
 #[pyfunction]
 #[pyo3(signature = (simulators, duration, until_plan_end = true, record_every = 1))]
 pub fn run_batch_stacked<'py>(
@@ -62,16 +64,69 @@ pub fn run_batch_stacked<'py>(
     until_plan_end: bool,
     record_every: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let t0s = start_times(&simulators);
     let flights = run_batch_histories(py, &simulators, duration, until_plan_end, record_every)?;
     let total: usize = flights.iter().map(|(h, _)| h.len()).sum();
     if total > STACK_MAX_MEAN_SAMPLES * flights.len() {
-        let dicts = flights
-            .into_iter()
-            .map(|(h, e)| history_to_dict(py, h, e))
-            .collect::<PyResult<Vec<_>>>()?;
-        return Ok(pyo3::types::PyList::new(py, dicts)?.into_any());
+        return Ok(PyList::new(py, flight_dicts(py, &simulators, &t0s, flights)?)?.into_any());
     }
-    Ok(stack_histories(py, flights)?.into_any())
+    let d = stack_histories(py, flights)?;
+    let sims: Vec<PyRef<'py, PySimulator>> = simulators.iter().map(|s| s.borrow()).collect();
+    d.set_item("autopilot_names", names(py, &sims, |s| &s.autopilot_name)?)?;
+    d.set_item("plan_labels", names(py, &sims, |s| &s.plan_label)?)?;
+    d.set_item("aircraft_names", names(py, &sims, |s| &s.aircraft_name)?)?;
+    let events = sims
+        .iter()
+        .zip(&t0s)
+        .map(|(s, &t0)| s.events_since(py, t0))
+        .collect::<PyResult<Vec<_>>>()?;
+    d.set_item("events", events)?;
+    Ok(d.into_any())
+}
+
+/// The simulators' times before a run (their events from then on belong to the run).
+fn start_times(simulators: &[Bound<'_, PySimulator>]) -> Vec<f64> {
+    simulators.iter().map(|s| s.borrow().inner.time()).collect()
+}
+
+/// One history dict per flight, each with the survey `events` of its run (those at or
+/// after its start time in `t0s`).
+fn flight_dicts<'py>(
+    py: Python<'py>,
+    simulators: &[Bound<'py, PySimulator>],
+    t0s: &[f64],
+    flights: Vec<(History, RunEnd)>,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    flights
+        .into_iter()
+        .zip(simulators.iter().zip(t0s))
+        .map(|((h, e), (s, &t0))| {
+            let d = history_to_dict(py, h, e)?;
+            d.set_item("events", s.borrow().events_since(py, t0)?)?;
+            Ok(d)
+        })
+        .collect()
+}
+
+/// One name of each simulator as a list of Python strings, a run of equal names sharing
+/// one string object (a batch is mostly copies of one set-up).
+fn names<'py>(
+    py: Python<'py>,
+    sims: &[PyRef<'py, PySimulator>],
+    name: impl Fn(&PySimulator) -> &String,
+) -> PyResult<Bound<'py, PyList>> {
+    let mut last: Option<(&str, Bound<'py, PyString>)> = None;
+    let mut out = Vec::with_capacity(sims.len());
+    for s in sims {
+        let n = name(s).as_str();
+        let obj = match &last {
+            Some((l, o)) if *l == n => o.clone(),
+            _ => PyString::new(py, n),
+        };
+        last = Some((n, obj.clone()));
+        out.push(obj);
+    }
+    PyList::new(py, out)
 }
 
 /// Fly `simulators` with `wingslevel::sim::run_batch_refs`, the interpreter released; the
@@ -112,7 +167,8 @@ fn run_batch_histories<'py>(
 }
 
 /// Run many simulators in parallel (rayon, interpreter released); results in input order,
-/// bit-identical to running them one by one.
+/// bit-identical to running them one by one. Each flight's dict also holds its survey
+/// `events` from this run.
 #[pyfunction]
 #[pyo3(signature = (simulators, duration, until_plan_end = true, record_every = 1))]
 pub fn run_batch<'py>(
@@ -122,8 +178,7 @@ pub fn run_batch<'py>(
     until_plan_end: bool,
     record_every: usize,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
-    run_batch_histories(py, &simulators, duration, until_plan_end, record_every)?
-        .into_iter()
-        .map(|(h, e)| history_to_dict(py, h, e))
-        .collect()
+    let t0s = start_times(&simulators);
+    let flights = run_batch_histories(py, &simulators, duration, until_plan_end, record_every)?;
+    flight_dicts(py, &simulators, &t0s, flights)
 }

@@ -104,6 +104,30 @@ pub(super) fn history_to_dict<'py>(
     Ok(d)
 }
 
+impl PySimulator {
+    /// The survey scheme's events at or after time `t0` (s), as the dicts of `events`.
+    pub(super) fn events_since<'py>(
+        &self,
+        py: Python<'py>,
+        t0: f64,
+    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.inner
+            .autopilot()
+            .survey_events()
+            .iter()
+            .filter(|e| e.t >= t0)
+            .map(|e| {
+                let d = PyDict::new(py);
+                d.set_item("t_s", e.t)?;
+                d.set_item("kind", e.kind.name())?;
+                d.set_item("segment", e.segment)?;
+                d.set_item("reason", &e.reason)?;
+                Ok(d)
+            })
+            .collect()
+    }
+}
+
 #[pymethods]
 impl PySimulator {
     /// Build a simulator: the autopilot's gains are synthesised for `aircraft` at the plan's
@@ -237,19 +261,7 @@ impl PySimulator {
     /// The survey scheme's events since the last reset (list of dicts with `t_s`, `kind`,
     /// `segment`, `reason`; empty for the other schemes).
     fn events<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        self.inner
-            .autopilot()
-            .survey_events()
-            .iter()
-            .map(|e| {
-                let d = PyDict::new(py);
-                d.set_item("t_s", e.t)?;
-                d.set_item("kind", e.kind.name())?;
-                d.set_item("segment", e.segment)?;
-                d.set_item("reason", &e.reason)?;
-                Ok(d)
-            })
-            .collect()
+        self.events_since(py, f64::NEG_INFINITY)
     }
     /// Gains in use.
     fn gains<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -261,6 +261,12 @@ def test_events_in_batches_equal_single_runs(mission: ms.Mission) -> None:
     first = s.run(120.0, until_plan_end=False)
     second = s.run(3600.0)
     assert first.events + second.events == single[0].events
+    # the same in batches: thinned (short histories, stacked columns) and every step
+    for every in (100, 1):
+        s = sim(1)
+        first = wl.run_batch([s], 120.0, until_plan_end=False, record_every=every)[0]
+        second = wl.run_batch([s], 3600.0, record_every=every)[0]
+        assert first.events and first.events + second.events == single[0].events
 
 
 def test_survey_spec_pickles_as_the_survey_scheme(mission: ms.Mission) -> None:
