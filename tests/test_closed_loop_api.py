@@ -135,6 +135,21 @@ def test_batch_results_pickle_and_copy_as_plain_single_flights(aerosonde: wl.Air
     assert wl.run_batch([sims[3]], 0.1)[0].segments
 
 
+def test_batch_takes_any_iterable_of_simulators(aerosonde: wl.Aircraft) -> None:
+    def make() -> list[wl.Simulator]:
+        return [
+            wl.Simulator(aerosonde, wl.autopilots.ratc(), wl.plans.circle(turns=None), None)
+            for _ in range(3)
+        ]
+
+    want = wl.run_batch(make(), 0.5)
+    for sims in (iter(make()), tuple(make()), (s for s in make())):
+        got = wl.run_batch(sims, 0.5, progress=isinstance(sims, tuple))
+        assert len(got) == 3
+        for a, b in zip(got, want, strict=True):
+            np.testing.assert_array_equal(a.state, b.state)
+
+
 def test_user_gains_are_accepted(aerosonde: wl.Aircraft) -> None:
     synthesized = wl.autopilots.ratc().gains(aerosonde)
     spec = wl.autopilots.ratc(gains=synthesized)

@@ -758,7 +758,7 @@ def _rebuild_simulator(
 
 
 def run_batch(
-    simulators: Sequence[Simulator],
+    simulators: Iterable[Simulator],
     duration: float = 3600.0,
     until_plan_end: bool = True,
     record_every: int = 1,
@@ -770,8 +770,8 @@ def run_batch(
 
     Parameters
     ----------
-    simulators : sequence of Simulator
-        Distinct simulator objects.
+    simulators : iterable of Simulator
+        Distinct simulator objects (a list, tuple, generator ...).
     duration, until_plan_end, record_every
         As in :meth:`Simulator.run`.
     progress : bool
@@ -785,6 +785,8 @@ def run_batch(
         raise WingslevelTypeError(
             "`simulators` must be a sequence of wingslevel Simulators, got one"
         )
+    # any iterable (a generator is read once, here)
+    simulators = list(simulators)
     for i, s in enumerate(simulators):
         if not isinstance(s, Simulator):
             raise WingslevelTypeError(
