@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import wingslevel as wl
@@ -53,6 +55,32 @@ def test_batch_with_sensors_equals_single_runs(setup) -> None:
     for r in batch:
         assert np.array_equal(r.state, one.state)
         assert np.array_equal(r.est_euler, one.est_euler)
+
+
+@pytest.mark.parametrize("mix", ["all", "mixed"])
+def test_thinned_batch_with_sensors_equals_single_runs_field_by_field(setup, mix: str) -> None:
+    """Short histories of flights with sensors come stacked with their estimated columns
+    (``all``); a batch that mixes sensors and none comes flight by flight (``mixed``).
+    Either way every field of every result is the single run's."""
+    ac, plan, w = setup
+    presets = ["vn200", "hobby", "vn200"] if mix == "all" else ["vn200", "ideal", "hobby"]
+
+    def make() -> list[wl.Simulator]:
+        return [wl.Simulator(ac, wl.autopilots.ratc(), plan, w, sensors=p) for p in presets]
+
+    batch = wl.run_batch(make(), 12.0, False, record_every=10)
+    singles = [s.run(12.0, False, record_every=10) for s in make()]
+    for b, one in zip(batch, singles, strict=True):
+        for f in dataclasses.fields(wl.FlightResult):
+            got, want = getattr(b, f.name), getattr(one, f.name)
+            if isinstance(want, np.ndarray):
+                assert got.dtype == want.dtype and got.shape == want.shape, f.name
+                np.testing.assert_array_equal(got, want, err_msg=f.name)
+            else:
+                assert got == want, f.name
+    # the estimate is not the truth with sensors
+    assert not np.array_equal(batch[0].est_euler, batch[0].euler)
+    assert not np.array_equal(batch[2].est_position, batch[2].state[:, :3])
 
 
 def test_actuators_change_the_flight_and_refuse_bad_values(setup) -> None:

@@ -145,16 +145,26 @@ class FlightResult:
         aircraft: str,
         segments: list[dict[str, Any]] | None = None,
     ) -> FlightResult:
-        keys = [*HISTORY_COLUMNS, "end", "command_names"]
-        est = "est_euler est_chi est_position est_va est_beta beta_est est_lateral_error".split()
-        return cls(  # type: ignore[misc]
-            **{k: d[k] for k in keys},
-            autopilot=autopilot,
-            plan=plan,
-            aircraft=aircraft,
-            segments=list(segments or []),
-            **{k: d.get(k) for k in est},  # type: ignore[arg-type]
-        )
+        # Filled in directly (the fields are those of __init__ and __post_init__): a
+        # stepping loop builds one result per call.
+        f = {k: d[k] for k in _CORE_FIELDS}
+        if "est_euler" in d:
+            f.update({k: d[k] for k in _EST_FIELDS})
+        else:  # without sensors the estimate is the truth
+            f["est_euler"] = f["euler"]
+            f["est_chi"] = f["chi"]
+            f["est_position"] = f["state"][:, :3]
+            f["est_va"] = f["va"]
+            f["est_beta"] = f["beta"]
+            f["est_lateral_error"] = f["lateral_error"]
+        f["autopilot"] = autopilot
+        f["plan"] = plan
+        f["aircraft"] = aircraft
+        f["segments"] = list(segments or [])
+        f["events"] = list(d.get("events", ()))
+        r = object.__new__(cls)
+        r.__dict__ = f
+        return r
 
     @property
     def phi(self) -> npt.NDArray[np.float64]:
@@ -795,13 +805,7 @@ def run_batch(
     cores = [s._core for s in simulators]
     if len({id(c) for c in cores}) != len(cores):
         raise ArgumentError("`simulators` must not contain the same simulator twice")
-    # Flights with sensors come as per-flight dicts with their estimated columns; the
-    # others as stacked columns when their histories are short.
-    fly = (
-        _core.run_batch
-        if any(s._sensors != "ideal" for s in simulators)
-        else _core.run_batch_stacked
-    )
+    fly = _core.run_batch_stacked
     if not progress:
         return _flights(simulators, fly(cores, duration, until_plan_end, record_every))
     from tqdm.auto import tqdm
@@ -830,19 +834,19 @@ def _flights(
 ) -> list[FlightResult]:
     """The results of ``_core.run_batch_stacked`` for ``simulators``.
 
-    Per-flight dicts (long histories, or flights with sensors) become
-    :class:`FlightResult` objects at once; stacked columns become results that cut their
+    Per-flight dicts (long histories, or a batch that mixes flights with and without
+    sensors) become :class:`FlightResult` objects at once; stacked columns become results that cut their
     arrays from the shared columns when first read (:class:`_StackedFlightResult`).
     """
     if isinstance(out, list):
         results = []
         for d, s in zip(out, simulators, strict=True):
             c = s._core
-            r = FlightResult._from_core(
-                d, c.autopilot_name, c.plan_label, c.aircraft_name, s._segments
+            results.append(
+                FlightResult._from_core(
+                    d, c.autopilot_name, c.plan_label, c.aircraft_name, s._segments
+                )
             )
-            r.events = d["events"]
-            results.append(r)
         return results
     stack = _Stack(out, [s._segments for s in simulators])
     new = object.__new__
@@ -852,6 +856,19 @@ def _flights(
         r.__dict__ = {"_stack": stack, "_i": i}
         results.append(r)
     return results
+
+
+#: The fields of a result that come as they are from a history dict of ``_core``.
+_CORE_FIELDS = (*HISTORY_COLUMNS, "end", "command_names", "beta_est")
+#: The estimated columns of a history dict of a flight with sensors.
+_EST_FIELDS = (
+    "est_euler",
+    "est_chi",
+    "est_position",
+    "est_va",
+    "est_beta",
+    "est_lateral_error",
+)
 
 
 class _Stack:
@@ -868,6 +885,7 @@ class _Stack:
         "command_names",
         "ends",
         "events",
+        "has_est",
         "offsets",
         "per",
         "plans",
@@ -875,7 +893,8 @@ class _Stack:
     )
 
     def __init__(self, out: dict[str, Any], segments: list[list[dict[str, Any]]]) -> None:
-        self.columns = {k: out[k] for k in (*HISTORY_COLUMNS, "beta_est")}
+        self.columns = {k: out[k] for k in (*HISTORY_COLUMNS, "beta_est", *_EST_FIELDS) if k in out}
+        self.has_est = "est_euler" in out
         self.offsets: list[int] = out["offsets"]
         self.per: int | None = out["per_flight"]
         self.ends: list[str] = out["ends"]
@@ -928,6 +947,24 @@ def _rows(name: str) -> Callable[[_Stack, int, FlightResult], Any]:
     return lambda st, i, _r: st.rows(name, i)
 
 
+#: What each estimated column is without sensors (the truth).
+_TRUTH_OF_EST: tuple[Callable[[FlightResult], Any], ...] = (
+    lambda r: r.euler,
+    lambda r: r.chi,
+    lambda r: r.state[:, :3],
+    lambda r: r.va,
+    lambda r: r.beta,
+    lambda r: r.lateral_error,
+)
+
+
+def _estimated(
+    name: str, truth: Callable[[FlightResult], Any]
+) -> Callable[[_Stack, int, FlightResult], Any]:
+    """An estimated column: the stacked one with sensors, else the truth."""
+    return lambda st, i, r: st.rows(name, i) if st.has_est else truth(r)
+
+
 #: How each field of a :class:`_StackedFlightResult` is found: a view of the stacked
 #: column, the batch's per-flight lists, and for ideal sensors the estimate is the truth
 #: (as :meth:`FlightResult.__post_init__` sets it).
@@ -940,12 +977,7 @@ _STACKED_FIELDS: dict[str, Callable[[_Stack, int, FlightResult], Any]] = {
     "command_names": lambda st, _i, _r: list(st.command_names),
     "segments": lambda st, i, _r: list(st.segments[i]),
     "events": lambda st, i, _r: st.events[i],
-    "est_euler": lambda _st, _i, r: r.euler,
-    "est_chi": lambda _st, _i, r: r.chi,
-    "est_position": lambda _st, _i, r: r.state[:, :3],
-    "est_va": lambda _st, _i, r: r.va,
-    "est_beta": lambda _st, _i, r: r.beta,
-    "est_lateral_error": lambda _st, _i, r: r.lateral_error,
+    **{k: _estimated(k, truth) for k, truth in zip(_EST_FIELDS, _TRUTH_OF_EST, strict=True)},
 }
 for _name, _get in _STACKED_FIELDS.items():
     setattr(_StackedFlightResult, _name, _Lazy(_name, _get))
@@ -960,6 +992,10 @@ def _plain_flight_result(fields: dict[str, Any]) -> FlightResult:
 
 _FIELDS = tuple(f.name for f in dataclasses.fields(FlightResult))
 assert set(_FIELDS) == set(_STACKED_FIELDS), "every field of a stacked result is found"
+assert set(_FIELDS) == {*_CORE_FIELDS, *_EST_FIELDS, "autopilot", "plan", "aircraft"} | {
+    "segments",
+    "events",
+}, "FlightResult._from_core fills every field"
 
 
 #: What a second thread meets when it uses a Simulator that is flying (the binding's runs

@@ -16,8 +16,9 @@ const STACK_MAX_MEAN_SAMPLES: usize = 1024;
 /// The histories of a batch as one dict of columns over all samples, flight after flight
 /// (`state` shape (total, 13), ...), plus `offsets` (flight `i` is rows
 /// `offsets[i]..offsets[i + 1]`), `per_flight` (the common number of samples, or `None`
-/// if they differ or there are no flights), `ends` and `command_names`: 17 Python
-/// objects in all instead of 16 per flight.
+/// if they differ or there are no flights), `ends` and `command_names` (and the estimated
+/// columns `est_*` when every flight has sensors): about 20 Python objects in all instead
+/// of 16 to 23 per flight.
 fn stack_histories<'py>(
     py: Python<'py>,
     flights: Vec<(History, RunEnd)>,
@@ -50,9 +51,11 @@ fn stack_histories<'py>(
     Ok(d)
 }
 
-/// [`run_batch`] with the results stacked (see [`stack_histories`]) when the histories are
-/// short (mean at most [`STACK_MAX_MEAN_SAMPLES`] samples), else the list of per-flight
-/// dicts of [`run_batch`]; `wingslevel.run_batch` slices the stacked columns per flight.
+/// [`run_batch`] with the results stacked (see [`stack_histories`]; with the estimated
+/// columns when the flights have sensors) when the histories are short (mean at most
+/// [`STACK_MAX_MEAN_SAMPLES`] samples) and either all flights or none have sensors, else
+/// the list of per-flight dicts of [`run_batch`]; `wingslevel.run_batch` slices the
+/// stacked columns per flight.
 /// The stacked dict also holds, per flight, the `autopilot_names`, `plan_labels` and
 /// `aircraft_names` of the simulators and their survey `events` from this run.
 #[pyfunction]
@@ -67,7 +70,10 @@ pub fn run_batch_stacked<'py>(
     let t0s = start_times(&simulators);
     let flights = run_batch_histories(py, &simulators, duration, until_plan_end, record_every)?;
     let total: usize = flights.iter().map(|(h, _)| h.len()).sum();
-    if total > STACK_MAX_MEAN_SAMPLES * flights.len() {
+    // The estimated columns stack only when every flight has them (or none does).
+    let with_est = flights.iter().any(|(h, _)| !h.est.chi.is_empty());
+    let aligned = !with_est || flights.iter().all(|(h, _)| h.est.chi.len() == h.len());
+    if total > STACK_MAX_MEAN_SAMPLES * flights.len() || !aligned {
         return Ok(PyList::new(py, flight_dicts(py, &simulators, &t0s, flights)?)?.into_any());
     }
     let d = stack_histories(py, flights)?;
