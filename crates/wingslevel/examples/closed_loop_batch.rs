@@ -10,6 +10,9 @@
 //! `closed_loop_batch N profile K` instead makes K calls of `run_batch` alone on one
 //! thread (for callgrind: instructions per aircraft-step are the difference of two K
 //! over the difference of their N * 100 * K).
+//!
+//! With `WINGSLEVEL_EXAMPLE_SENSORS=vn200` (or `hobby`) the fleet flies on those sensors
+//! and the estimator.
 
 #[path = "../tests/support/simulators.rs"]
 #[allow(dead_code)] // the example uses its fleet
@@ -19,14 +22,27 @@ mod support;
 use rayon::prelude::*;
 use simulators::circle_fleet;
 use support::{count_arg, median, ns_per_step, pool, same_bits};
-use wingslevel::sim::run_batch;
+use wingslevel::sensors::SensorSuite;
+use wingslevel::sim::{Simulator, run_batch};
+
+/// The fleet of `n`, on the sensors `WINGSLEVEL_EXAMPLE_SENSORS` names (default: ideal).
+fn fleet(n: usize) -> Vec<Simulator> {
+    let mut f = circle_fleet(n);
+    if let Ok(name) = std::env::var("WINGSLEVEL_EXAMPLE_SENSORS") {
+        let suite = SensorSuite::preset(&name).expect("a sensor preset");
+        for s in &mut f {
+            s.set_sensors(suite).expect("sensors");
+        }
+    }
+    f
+}
 
 fn main() {
     let n = count_arg(1, 1024);
     if std::env::args().nth(2).as_deref() == Some("profile") {
         let k = count_arg(3, 1);
         let pool = pool(1);
-        let mut a = circle_fleet(n);
+        let mut a = fleet(n);
         pool.install(|| {
             for _ in 0..k {
                 let r = run_batch(&mut a, 1.0, false, 100);
@@ -37,7 +53,7 @@ fn main() {
     }
     for threads in [1usize, 2] {
         let pool = pool(threads);
-        let (mut a, mut b) = (circle_fleet(n), circle_fleet(n));
+        let (mut a, mut b) = (fleet(n), fleet(n));
         let (mut ta, mut tb) = (Vec::new(), Vec::new());
         for _ in 0..11 {
             pool.install(|| {

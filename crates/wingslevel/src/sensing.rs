@@ -8,7 +8,7 @@ use crate::dynamics::{AirData, Dynamics};
 use crate::error::Result;
 use crate::estimator::{BeardCh8, Estimate, Estimator, EstimatorKind};
 use crate::guidance::{Path, lateral_error};
-use crate::sensors::{SensorConfig, Sensors};
+use crate::sensors::{Readings, SensorConfig, Sensors};
 use crate::state::{self, Inputs, State, wrap_pi};
 use nalgebra::{Matrix3, Vector3};
 
@@ -42,7 +42,7 @@ pub enum Filter {
 }
 
 impl Filter {
-    fn step(&mut self, y: &crate::sensors::Readings) {
+    fn step(&mut self, y: &Readings) {
         match self {
             Filter::ErrorState(f) => f.step(y),
             Filter::BeardCh8(f) => f.step(y),
@@ -174,6 +174,22 @@ impl Sensing {
         wind: &Vector3<f64>,
         path: &Path,
     ) -> EstRecord {
+        let y = self.sample(dynamics, x, r_bi, air, inputs, wind);
+        self.ekf.step(&y);
+        self.record(path)
+    }
+
+    /// The sensors sampled on the new true state `x` (as [`Sensing::after_step`]), before
+    /// the estimator runs on them.
+    pub(crate) fn sample(
+        &mut self,
+        dynamics: &Dynamics,
+        x: &State,
+        r_bi: &Matrix3<f64>,
+        air: &AirData,
+        inputs: &Inputs,
+        wind: &Vector3<f64>,
+    ) -> Readings {
         // What the accelerometers measure: the non-gravitational force per unit mass.
         let fm = dynamics.forces_moments(x, inputs, wind);
         let f = (fm.force - gravity_body(self.mass, self.g, r_bi)) / self.mass;
@@ -181,7 +197,26 @@ impl Sensing {
         if let Some(fix) = &y.gps {
             self.gps_chi = fix.chi;
         }
-        self.ekf.step(&y);
+        y
+    }
+
+    /// The error-state filter, to be stepped with others in lanes (`None` for the
+    /// chapter-8 baseline).
+    pub(crate) fn error_state_mut(&mut self) -> Option<&mut Estimator> {
+        match &mut self.ekf {
+            Filter::ErrorState(f) => Some(f),
+            Filter::BeardCh8(_) => None,
+        }
+    }
+
+    /// Run the estimator on the readings `y` of [`Sensing::sample`].
+    pub(crate) fn filter_step(&mut self, y: &Readings) {
+        self.ekf.step(y);
+    }
+
+    /// After the estimator has run: the new estimate, and what is recorded (lateral
+    /// error from `path`).
+    pub(crate) fn record(&mut self, path: &Path) -> EstRecord {
         self.est = self.ekf.estimate();
         let e = &self.est;
         EstRecord {

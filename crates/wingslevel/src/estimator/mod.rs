@@ -31,13 +31,26 @@
 //! time when the GPS has latency). Process and measurement noise come from the
 //! [`SensorConfig`] itself, so the filter's model is the sensors' model except for what is
 //! not modelled: gusts (seen by the pitot) enter as wind random walk.
+//!
+//! # In groups
+//! The covariance work (about nine tenths of a step) is the same sequence of operations
+//! for every filter; it is written once over the lane type (`covariance.rs`). A closed-loop
+//! group of aircraft runs its filters' covariances in the lanes of [`F4`], the nominal
+//! states (quaternion, biases, wind) filter by filter; a measurement a filter does not
+//! have at a step (no GPS fix, a pitot reading below 5 m/s) leaves its lane untouched.
+//! Each filter gets the bits it gets alone.
 
+use crate::lane::isa::{self, on_level};
+use crate::lane::{F4, LANES, Lane};
 use crate::sensors::{Readings, SensorConfig, rot_z};
 use crate::state::{self, State};
+use covariance::{Covariance, Jacobian, Products};
 use nalgebra::{Matrix3, Quaternion, SMatrix, SVector, UnitQuaternion, Vector3};
+use std::cell::RefCell;
 use std::collections::VecDeque;
 
 pub mod beard_ch8;
+mod covariance;
 #[cfg(test)]
 mod tests;
 
@@ -145,7 +158,7 @@ pub struct Estimator {
     wind: [f64; 2],
     gm: Vector3<f64>,
     bm: f64,
-    cov: Cov,
+    cov: Covariance<f64>,
     qd: Vn,
     gm_decay: f64,
     inv_tau: f64,
@@ -160,7 +173,38 @@ pub struct Estimator {
     keep: usize,
     last_rates: Vector3<f64>,
     last_va: f64,
+    /// The offsets of the current GPS fix (nominal now minus at the fix's time: position,
+    /// velocity), set by its first measurement of a step.
+    gps_off: (Vector3<f64>, Vector3<f64>),
 }
+
+/// One scalar measurement of a filter ([`Estimator::measurement`]): the values of `H` at
+/// the indices [`SLOTS`] gives for it, the innovation and its variance.
+#[derive(Debug, Clone, Copy)]
+struct Scalar {
+    h: [f64; 5],
+    y: f64,
+    r: f64,
+}
+
+/// The scalar measurements of a step, in the order they are applied, by the error-state
+/// indices of their non-zero `H` entries: barometer; pitot; magnetometer x, y, z; GPS
+/// position N, E, D (with the drift); GPS velocity N, E, D.
+const SLOTS: [&[usize]; 11] = [
+    &[IP + 2],
+    &[IV, IV + 1, IV + 2, IW, IW + 1],
+    &[ITH, ITH + 1, ITH + 2, IBM],
+    &[ITH, ITH + 1, ITH + 2, IBM],
+    &[ITH, ITH + 1, ITH + 2, IBM],
+    &[IP, IGM],
+    &[IP + 1, IGM + 1],
+    &[IP + 2, IGM + 2],
+    &[IV],
+    &[IV + 1],
+    &[IV + 2],
+];
+/// The first GPS slot of [`SLOTS`].
+const GPS_SLOT: usize = 5;
 
 impl Estimator {
     /// A filter for the sensors `c` sampled every `dt` s (air density `rho`, gravity `g`),
@@ -219,6 +263,9 @@ impl Estimator {
             cov[(IP + i, IGM + i)] = -p0[IGM + i];
             cov[(IGM + i, IP + i)] = -p0[IGM + i];
         }
+        let cov = Covariance {
+            c: std::array::from_fn(|j| std::array::from_fn(|i| cov[(i, j)])),
+        };
         let r_bi = state::rotation_body_to_ned(x0);
         let v = r_bi * Vector3::new(x0[state::U], x0[state::V], x0[state::W]);
         let gps = &c.gps;
@@ -254,50 +301,22 @@ impl Estimator {
             keep: gps_delay,
             last_rates: Vector3::new(x0[state::P], x0[state::Q], x0[state::R]),
             last_va: 0.0,
+            gps_off: (Vector3::zeros(), Vector3::zeros()),
         }
     }
 
     /// Propagate over one step with the readings `y`, then correct with them.
     pub fn step(&mut self, y: &Readings) {
-        self.propagate(&y.gyro, &y.accel);
-        self.update_baro(y.h_baro);
-        self.update_pitot(y.va);
-        self.update_mag(&y.mag);
-        if let Some(fix) = &y.gps {
-            let (pp, vp) = if fix.age_steps == 0 {
-                (self.p, self.v)
-            } else {
-                // the estimate of the sample the fix describes, `age_steps` samples ago
-                // (`past` ends with the previous sample's)
-                let i = self.past.len().saturating_sub(fix.age_steps);
-                self.past.get(i).copied().unwrap_or((self.p, self.v))
-            };
-            let off_p = self.p - pp;
-            let off_v = self.v - vp;
-            for i in 0..3 {
-                let pred = self.p[i] - off_p[i] + self.gm[i];
-                self.scalar(
-                    &[(IP + i, 1.0), (IGM + i, 1.0)],
-                    fix.pos[i] - pred,
-                    self.r_gps[i],
-                );
-            }
-            for i in 0..3 {
-                let pred = self.v[i] - off_v[i];
-                self.scalar(&[(IV + i, 1.0)], fix.vel[i] - pred, self.r_gps[3 + i]);
-            }
-        }
-        if self.keep > 0 {
-            if self.past.len() > self.keep {
-                self.past.pop_front();
-            }
-            self.past.push_back((self.p, self.v));
-        }
-        self.last_rates = y.gyro - self.bg;
-        self.last_va = y.va;
+        let mut cov = self.cov;
+        let zero = [[0.0; N]; 12];
+        let (mut fp, mut fpf) = (zero, zero);
+        step_filters(&mut [&mut *self], &[y], &mut cov, &mut fp, &mut fpf);
+        self.cov = cov;
     }
 
-    fn propagate(&mut self, gyro: &Vector3<f64>, accel: &Vector3<f64>) {
+    /// The nominal part of the propagation with the IMU sample (`gyro`, `accel`), and
+    /// the Jacobian blocks the covariance propagation needs.
+    fn propagate_nominal(&mut self, gyro: &Vector3<f64>, accel: &Vector3<f64>) -> Jacobian<f64> {
         let dt = self.dt;
         let w = gyro - self.bg;
         let f = accel - self.ba;
@@ -307,105 +326,96 @@ impl Estimator {
         self.v += a * dt;
         self.q *= UnitQuaternion::from_scaled_axis(w * dt);
         self.gm *= self.gm_decay;
-        // P <- (I + F dt) P (I + F dt)^T + Q, with the products by F formed by blocks
-        // (F is sparse); keeping the dt^2 F P F^T term keeps P positive semi-definite.
-        let a_th = -r * skew(&f);
-        let w_x = skew(&w);
-        let inv_tau = self.inv_tau;
-        let f_times = |m: &Cov| -> Cov {
-            let mut fm = Cov::zeros();
-            fm.fixed_rows_mut::<3>(IP).copy_from(&m.fixed_rows::<3>(IV));
-            fm.fixed_rows_mut::<3>(IV)
-                .copy_from(&(a_th * m.fixed_rows::<3>(ITH) - r * m.fixed_rows::<3>(IBA)));
-            fm.fixed_rows_mut::<3>(ITH)
-                .copy_from(&(-w_x * m.fixed_rows::<3>(ITH) - m.fixed_rows::<3>(IBG)));
-            fm.fixed_rows_mut::<3>(IGM)
-                .copy_from(&(m.fixed_rows::<3>(IGM) * -inv_tau));
-            fm
+        let rows = |m: &Matrix3<f64>| std::array::from_fn(|i| std::array::from_fn(|k| m[(i, k)]));
+        Jacobian {
+            a_th: rows(&(-r * skew(&f))),
+            r: rows(&r),
+            neg_w_x: rows(&-skew(&w)),
+            neg_inv_tau: -self.inv_tau,
+        }
+    }
+
+    /// The scalar measurement `slot` of [`SLOTS`] of the readings `y`, from the nominal
+    /// state as it is now (after the measurements before it); `None` when the step has
+    /// none (no pitot update below 5 m/s, GPS only with a fix).
+    fn measurement(&mut self, slot: usize, y: &Readings) -> Option<Scalar> {
+        let one = |h0: f64, y: f64, r: f64| Scalar {
+            h: [h0, 0.0, 0.0, 0.0, 0.0],
+            y,
+            r,
         };
-        let fp = f_times(&self.cov);
-        let fpf = f_times(&fp.transpose());
-        let dt2 = dt * dt;
-        for j in 0..N {
-            for i in j..N {
-                let v = self.cov[(i, j)]
-                    + (fp[(i, j)] + fp[(j, i)]) * dt
-                    + 0.5 * (fpf[(i, j)] + fpf[(j, i)]) * dt2;
-                self.cov[(i, j)] = v;
-                self.cov[(j, i)] = v;
+        match slot {
+            0 => Some(one(-1.0, y.h_baro + self.p.z, self.r_baro)),
+            1 => {
+                let va_r = self.v - Vector3::new(self.wind[0], self.wind[1], 0.0);
+                let n = va_r.norm();
+                if n < 5.0 || y.va < 5.0 {
+                    return None;
+                }
+                let u = va_r / n;
+                let s = (self.pitot_sigma_pa / (self.rho * y.va)).powi(2)
+                    + GUST_VA_SIGMA * GUST_VA_SIGMA;
+                Some(Scalar {
+                    h: [u.x, u.y, u.z, -u.x, -u.y],
+                    y: y.va - n,
+                    r: s,
+                })
+            }
+            2..=4 => {
+                let i = slot - 2;
+                let rt = self.q.to_rotation_matrix().into_inner().transpose();
+                let m_n = rot_z(self.bm) * self.mag0;
+                let m = rt * m_n;
+                let hb = rt * Vector3::new(-m_n.y, m_n.x, 0.0);
+                let sk = skew(&m);
+                Some(Scalar {
+                    h: [sk[(i, 0)], sk[(i, 1)], sk[(i, 2)], hb[i], 0.0],
+                    y: y.mag[i] - m[i],
+                    r: self.r_mag,
+                })
+            }
+            _ => {
+                let fix = y.gps.as_ref()?;
+                if slot == GPS_SLOT {
+                    let (pp, vp) = if fix.age_steps == 0 {
+                        (self.p, self.v)
+                    } else {
+                        // the estimate of the sample the fix describes, `age_steps`
+                        // samples ago (`past` ends with the previous sample's)
+                        let i = self.past.len().saturating_sub(fix.age_steps);
+                        self.past.get(i).copied().unwrap_or((self.p, self.v))
+                    };
+                    self.gps_off = (self.p - pp, self.v - vp);
+                }
+                let (off_p, off_v) = self.gps_off;
+                if slot < GPS_SLOT + 3 {
+                    let i = slot - GPS_SLOT;
+                    let pred = self.p[i] - off_p[i] + self.gm[i];
+                    Some(Scalar {
+                        h: [1.0, 1.0, 0.0, 0.0, 0.0],
+                        y: fix.pos[i] - pred,
+                        r: self.r_gps[i],
+                    })
+                } else {
+                    let i = slot - GPS_SLOT - 3;
+                    let pred = self.v[i] - off_v[i];
+                    Some(one(1.0, fix.vel[i] - pred, self.r_gps[3 + i]))
+                }
             }
         }
-        for i in 0..N {
-            self.cov[(i, i)] += self.qd[i];
-        }
     }
 
-    fn update_baro(&mut self, h: f64) {
-        let y = h + self.p.z;
-        self.scalar(&[(IP + 2, -1.0)], y, self.r_baro);
-    }
-
-    fn update_pitot(&mut self, va: f64) {
-        let va_r = self.v - Vector3::new(self.wind[0], self.wind[1], 0.0);
-        let n = va_r.norm();
-        if n < 5.0 || va < 5.0 {
-            return;
-        }
-        let u = va_r / n;
-        let s = (self.pitot_sigma_pa / (self.rho * va)).powi(2) + GUST_VA_SIGMA * GUST_VA_SIGMA;
-        self.scalar(
-            &[
-                (IV, u.x),
-                (IV + 1, u.y),
-                (IV + 2, u.z),
-                (IW, -u.x),
-                (IW + 1, -u.y),
-            ],
-            va - n,
-            s,
-        );
-    }
-
-    fn update_mag(&mut self, z: &Vector3<f64>) {
-        for i in 0..3 {
-            let rt = self.q.to_rotation_matrix().into_inner().transpose();
-            let m_n = rot_z(self.bm) * self.mag0;
-            let m = rt * m_n;
-            let hb = rt * Vector3::new(-m_n.y, m_n.x, 0.0);
-            let sk = skew(&m);
-            self.scalar(
-                &[
-                    (ITH, sk[(i, 0)]),
-                    (ITH + 1, sk[(i, 1)]),
-                    (ITH + 2, sk[(i, 2)]),
-                    (IBM, hb[i]),
-                ],
-                z[i] - m[i],
-                self.r_mag,
-            );
-        }
-    }
-
-    /// One scalar update `y = H dx + n`, `n ~ N(0, r)`, injected into the nominal state.
-    fn scalar(&mut self, h: &[(usize, f64)], y: f64, r: f64) {
-        let mut ph = Vn::zeros();
-        for &(j, hj) in h {
-            ph.axpy(hj, &self.cov.column(j), 1.0);
-        }
-        let s: f64 = h.iter().map(|&(j, hj)| hj * ph[j]).sum::<f64>() + r;
-        if !(s > 0.0 && s.is_finite()) {
-            return;
-        }
-        let k = ph / s;
-        // P - ph ph^T / s: the lower triangle, mirrored (P stays exactly symmetric)
-        for j in 0..N {
-            for i in j..N {
-                let v = self.cov[(i, j)] - ph[i] * k[j];
-                self.cov[(i, j)] = v;
-                self.cov[(j, i)] = v;
+    /// The end of a step with the readings `y`: the nominal states kept for late GPS
+    /// fixes, the rates and airspeed reported.
+    fn finish_step(&mut self, y: &Readings) {
+        if self.keep > 0 {
+            if self.past.len() > self.keep {
+                self.past.pop_front();
             }
+            self.past.push_back((self.p, self.v));
         }
-        self.inject(&(k * y));
+        self.last_rates = y.gyro - self.bg;
+        self.last_va = y.va;
     }
 
     fn inject(&mut self, dx: &Vn) {
@@ -451,8 +461,8 @@ impl Estimator {
     }
 
     /// The error covariance.
-    pub fn covariance(&self) -> &SMatrix<f64, N, N> {
-        &self.cov
+    pub fn covariance(&self) -> SMatrix<f64, N, N> {
+        SMatrix::from_fn(|i, j| self.cov.at(i, j))
     }
 
     /// Error of this estimate against the true state `x` (truth minus estimate): position,
@@ -479,6 +489,115 @@ impl Estimator {
     pub fn gyro_bias(&self) -> Vector3<f64> {
         self.bg
     }
+}
+
+/// One step of each filter `ests[l]` with the readings `ys[l]` (at most [`LANES`]
+/// filters, all with the same step), their covariances in the lanes of `cov` (lane `l`
+/// that of `ests[l]`; lanes beyond repeat the first): the nominal parts filter by
+/// filter, the covariance work in lanes. Each filter gets the bits it gets alone
+/// ([`Estimator::step`] is this with one filter and `f64`).
+#[inline(always)]
+pub(crate) fn step_filters<L: Lane>(
+    ests: &mut [&mut Estimator],
+    ys: &[&Readings],
+    cov: &mut Covariance<L>,
+    fp: &mut Products<L>,
+    fpf: &mut Products<L>,
+) {
+    let n = ests.len();
+    assert!(n <= LANES.min(L::WIDTH) && ys.len() == n);
+    let src = |l: usize| if l < n { l } else { 0 };
+    let mut jac = [None::<Jacobian<f64>>; LANES];
+    for (l, e) in ests.iter_mut().enumerate() {
+        jac[l] = Some(e.propagate_nominal(&ys[l].gyro, &ys[l].accel));
+    }
+    let jac_of = |l: usize| jac[src(l)].as_ref().expect("propagated");
+    let lanes3 = |m: &dyn Fn(&Jacobian<f64>) -> &[[f64; 3]; 3]| -> [[L; 3]; 3] {
+        std::array::from_fn(|i| std::array::from_fn(|k| L::from_fn(|l| m(jac_of(l))[i][k])))
+    };
+    let jacobian = Jacobian {
+        a_th: lanes3(&|j| &j.a_th),
+        r: lanes3(&|j| &j.r),
+        neg_w_x: lanes3(&|j| &j.neg_w_x),
+        neg_inv_tau: L::from_fn(|l| jac_of(l).neg_inv_tau),
+    };
+    let qd: [L; N] = std::array::from_fn(|i| L::from_fn(|l| ests[src(l)].qd[i]));
+    cov.propagate(&jacobian, &qd, ests[0].dt, fp, fpf);
+    for (slot, idx) in SLOTS.iter().enumerate() {
+        let mut ms = [None::<Scalar>; LANES];
+        for (l, e) in ests.iter_mut().enumerate() {
+            ms[l] = e.measurement(slot, ys[l]);
+        }
+        if ms[..n].iter().all(Option::is_none) {
+            continue;
+        }
+        let m_of = |l: usize| ms[src(l)];
+        let mut h = [(0usize, L::splat(0.0)); 5];
+        for (e, &j) in idx.iter().enumerate() {
+            h[e] = (j, L::from_fn(|l| m_of(l).map_or(0.0, |m| m.h[e])));
+        }
+        let r = L::from_fn(|l| m_of(l).map_or(1.0, |m| m.r));
+        let active = L::from_fn(|l| if m_of(l).is_some() { 1.0 } else { 0.0 }).gt(L::splat(0.0));
+        let (k, ok) = cov.update(&h[..idx.len()], r, active);
+        let ok = L::select(ok, L::splat(1.0), L::splat(0.0));
+        for (l, e) in ests.iter_mut().enumerate() {
+            if let (Some(m), true) = (ms[l], ok.lane(l) == 1.0) {
+                e.inject(&Vn::from_fn(|i, _| k[i].lane(l) * m.y));
+            }
+        }
+    }
+    for (l, e) in ests.iter_mut().enumerate() {
+        e.finish_step(ys[l]);
+    }
+}
+
+/// The lanes of [`step_group`]: the group's covariances and the propagation's scratch
+/// (about 30 KB, kept per thread rather than cleared on the stack at every step).
+struct GroupLanes {
+    cov: Covariance<F4>,
+    fp: Products<F4>,
+    fpf: Products<F4>,
+}
+
+thread_local! {
+    static GROUP_LANES: RefCell<Option<Box<GroupLanes>>> = const { RefCell::new(None) };
+}
+
+/// [`step_filters`] for 2 to [`LANES`] filters with the same step, in the lanes of
+/// [`F4`] (compiled for AVX2 when the processor has it): their covariances gathered into
+/// lanes, stepped, and written back.
+pub(crate) fn step_group(ests: &mut [&mut Estimator], ys: &[&Readings]) {
+    GROUP_LANES.with_borrow_mut(|slot| {
+        let g = slot.get_or_insert_with(|| {
+            let zero = [[F4::splat(0.0); N]; 12];
+            Box::new(GroupLanes {
+                cov: Covariance {
+                    c: [[F4::splat(0.0); N]; N],
+                },
+                fp: zero,
+                fpf: zero,
+            })
+        });
+        on_level!(isa::active(), |ests: &mut [&mut Estimator] = ests,
+                                  ys: &[&Readings] = ys,
+                                  g: &mut GroupLanes = g| -> () {
+            let n = ests.len();
+            let src = |l: usize| if l < n { l } else { 0 };
+            for (j, col) in g.cov.c.iter_mut().enumerate() {
+                for (i, v) in col.iter_mut().enumerate() {
+                    *v = F4::from_fn(|l| ests[src(l)].cov.c[j][i]);
+                }
+            }
+            step_filters(ests, ys, &mut g.cov, &mut g.fp, &mut g.fpf);
+            for (l, e) in ests.iter_mut().enumerate() {
+                for (col, lanes) in e.cov.c.iter_mut().zip(&g.cov.c) {
+                    for (v, x) in col.iter_mut().zip(lanes) {
+                        *v = x.lane(l);
+                    }
+                }
+            }
+        })
+    })
 }
 
 /// `[a]x`, the cross-product matrix.

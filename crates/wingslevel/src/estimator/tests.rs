@@ -249,3 +249,73 @@ fn chapter8_heading_is_biased_by_the_skid_and_the_es_ekf_is_not() {
         "es-ekf {be} deg"
     );
 }
+
+/// Filters stepped together in lanes (`step_group`) give, filter by filter, the bits they
+/// give alone: three filters on other sensor settings, one of them reading a pitot
+/// airspeed below 5 m/s at some steps (its pitot update is skipped in its lane only), GPS
+/// fixes at other steps in each, with and without latency; the estimates and the
+/// covariances compared at every step.
+#[test]
+fn filters_in_lanes_equal_filters_alone() {
+    use crate::sensors::{GpsFix, Readings, presets};
+    let x0 = *circle_sim(AutopilotConfig::ratc(), 200.0, steady(), 1).state();
+    let configs = [presets::vn200(), presets::hobby(), presets::vn200()];
+    let delays = [0usize, 3, 5];
+    let mut alone: Vec<super::Estimator> = configs
+        .iter()
+        .zip(delays)
+        .enumerate()
+        .map(|(l, (c, d))| {
+            let drift = Vector3::new(0.3 * l as f64, -0.2, 0.1);
+            super::Estimator::new(c, 0.01, 1.2682, 9.81, &x0, d, &drift)
+        })
+        .collect();
+    let mut grouped = alone.clone();
+    let readings = |l: usize, k: usize| {
+        let t = k as f64 * 0.01 + l as f64;
+        let gps = ((k + 7 * l) % 20 == 0).then(|| GpsFix {
+            pos: Vector3::new(25.0 * t, 3.0 * l as f64, -150.0 + 0.1 * t.sin()),
+            vel: Vector3::new(25.0, 0.5 * t.cos(), 0.1),
+            chi: 0.02 * t,
+            vg: 25.0,
+            age_steps: delays[l],
+        });
+        Readings {
+            gyro: Vector3::new(0.01 * t.sin(), 0.02, 0.05 * l as f64),
+            accel: Vector3::new(0.2, 0.3 * t.cos(), -9.75),
+            mag: Vector3::new(0.6, 0.1 * l as f64, 0.75).normalize(),
+            h_baro: 150.0 + 0.05 * t,
+            va: if l == 1 && k % 9 < 3 {
+                3.0
+            } else {
+                24.0 + t.sin()
+            },
+            gps,
+        }
+    };
+    for k in 0..120 {
+        let ys: Vec<Readings> = (0..3).map(|l| readings(l, k)).collect();
+        for (e, y) in alone.iter_mut().zip(&ys) {
+            e.step(y);
+        }
+        let mut refs: Vec<&mut super::Estimator> = grouped.iter_mut().collect();
+        let yr: Vec<&Readings> = ys.iter().collect();
+        super::step_group(&mut refs, &yr);
+        for (l, (a, g)) in alone.iter().zip(&grouped).enumerate() {
+            assert_eq!(
+                format!("{:?}", a.estimate()),
+                format!("{:?}", g.estimate()),
+                "filter {l}, step {k}"
+            );
+            let bits = |e: &super::Estimator| -> Vec<u64> {
+                e.covariance().iter().map(|v| v.to_bits()).collect()
+            };
+            assert_eq!(bits(a), bits(g), "covariance of filter {l}, step {k}");
+        }
+    }
+    // the pitot and GPS masks were exercised: the filters differ
+    assert_ne!(
+        format!("{:?}", grouped[0].estimate()),
+        format!("{:?}", grouped[2].estimate())
+    );
+}

@@ -12,18 +12,21 @@
 //! followers' course commands and the autopilots' law (`control`, the law's settings and
 //! states held in lanes across the steps, [`LawLanes`]) and the RK4s (with the rotation,
 //! kinematics and air data of the new states) are made in lanes
-//! (`Dynamics::step4_from`, bit-identical lane by lane to [`Dynamics::step_from`]), else
-//! one by one; the path manager's switching, the sensors and the survey supervisor stay
-//! per simulator. Which path runs never changes a bit of the result.
+//! (`Dynamics::step4_from`, bit-identical lane by lane to [`Dynamics::step_from`]), and so
+//! is the covariance work of their error-state filters (`estimator::step_group`), else
+//! one by one; the path manager's switching, the sensors, the filters' nominal states and
+//! the survey supervisor stay per simulator. Which path runs never changes a bit of the
+//! result.
 
 pub use super::control::LawLanes;
 use super::control::control_lanes;
 use super::history::History;
 use super::run_loop::{RunEnd, RunLoop};
 use super::simulator::Simulator;
-use super::step::{ControlInputs, StepEnd, StepStart};
+use super::step::{ControlInputs, PendingEnd, StepEnd, StepStart};
 use crate::dynamics::{Air4, AirData, Dynamics, air4_on};
 use crate::error::Result;
+use crate::estimator;
 use crate::guidance::PathCommand;
 use crate::lane::{F4, LANES, V3, isa};
 use crate::state::{Inputs, State};
@@ -159,12 +162,71 @@ pub fn step_group(
     let x4 = dynamics.step4_from(&x, &r, &air, &u, &w);
     // The end-of-step rotation, kinematics and air data, in lanes too.
     let ends = StepEnd::of4_on(isa::active(), &x4, &w);
+    if active.iter().all(|&i| sims[i].sensing.is_none()) {
+        for (j, &i) in active.iter().enumerate() {
+            let next = State::from_fn(|c, _| x4[c].0[j]);
+            let b = starts[j].as_ref().expect("begun");
+            results[j] = sims[i].end_step_with(b, next, |_| ends[j]);
+        }
+        return results;
+    }
+    // With sensors: the error-state filters of the group in lanes, between the two parts
+    // of each simulator's step end.
+    let mut pending = [None::<PendingEnd>; LANES];
     for (j, &i) in active.iter().enumerate() {
         let next = State::from_fn(|c, _| x4[c].0[j]);
         let b = starts[j].as_ref().expect("begun");
-        results[j] = sims[i].end_step_with(b, next, |_| ends[j]);
+        match sims[i].end_step_begin(b, next, |_| ends[j]) {
+            Ok(p) => pending[j] = Some(p),
+            Err(e) => results[j] = Err(e),
+        }
+    }
+    filters_in_lanes(sims, active, &mut pending);
+    for (j, &i) in active.iter().enumerate() {
+        if let Some(p) = pending[j].take() {
+            sims[i].end_step_finish(starts[j].as_ref().expect("begun"), p);
+        }
     }
     results
+}
+
+/// The error-state filters of the group's simulators `sims[active[j]]` whose readings
+/// are pending in `pending[j]`, stepped together in lanes when there are two or more
+/// (their readings then marked as used); else left to each simulator.
+fn filters_in_lanes(
+    sims: &mut [&mut Simulator],
+    active: &[usize],
+    pending: &mut [Option<PendingEnd>; LANES],
+) {
+    let waiting = |p: &Option<PendingEnd>| p.as_ref().is_some_and(|p| p.readings.is_some());
+    if pending.iter().filter(|p| waiting(p)).count() < 2 {
+        return;
+    }
+    let mut ests = Vec::with_capacity(LANES);
+    let mut ys = Vec::with_capacity(LANES);
+    let mut used = [false; LANES];
+    for (i, s) in sims.iter_mut().enumerate() {
+        let Some(j) = active.iter().position(|&a| a == i) else {
+            continue;
+        };
+        let (Some(p), Some(sensing)) = (&pending[j], s.sensing.as_mut()) else {
+            continue;
+        };
+        if let (Some(y), Some(f)) = (&p.readings, sensing.error_state_mut()) {
+            ests.push(f);
+            ys.push(y);
+            used[j] = true;
+        }
+    }
+    if ests.len() >= 2 {
+        estimator::step_group(&mut ests, &ys);
+        drop(ys);
+        for (p, u) in pending.iter_mut().zip(used) {
+            if let (Some(p), true) = (p.as_mut(), u) {
+                p.readings = None;
+            }
+        }
+    }
 }
 
 /// Fly the simulators `sims` (at most [`LANES`]) in lock step, `runs[i]` the bookkeeping

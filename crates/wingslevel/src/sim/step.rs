@@ -14,6 +14,8 @@ use crate::guidance::follower_cache::{CourseInputs, course_command};
 use crate::lane::isa::{Isa, on_level};
 use crate::lane::{F4, LANES, Lane, V3, lanes_of, mat_vec};
 use crate::math;
+use crate::sensing::EstRecord;
+use crate::sensors::Readings;
 use crate::state::{self, EulerArguments, Inputs, State};
 use nalgebra::{Matrix3, Vector3};
 
@@ -406,13 +408,67 @@ impl Simulator {
         next: State,
         ends: impl FnOnce(&State) -> StepEnd,
     ) -> Result<()> {
-        let StepStart {
-            cmd,
-            wind,
-            out,
-            inputs,
-            ..
-        } = *b;
+        let e = self.end_state(b, next, ends)?;
+        let est = match (&mut self.sensing, &self.cache) {
+            (Some(s), Some(c)) => Some(s.after_step(
+                &self.dynamics,
+                &self.x,
+                &c.r_bi,
+                &e.air,
+                &b.inputs,
+                &b.wind,
+                &b.cmd.path,
+            )),
+            _ => None,
+        };
+        self.record_step(b, &e, est);
+        Ok(())
+    }
+
+    /// The first part of [`Simulator::end_step_with`] for a simulator with sensors, whose
+    /// estimator a group may run in lanes: the new state and their readings.
+    pub(super) fn end_step_begin(
+        &mut self,
+        b: &StepStart,
+        next: State,
+        ends: impl FnOnce(&State) -> StepEnd,
+    ) -> Result<PendingEnd> {
+        let ended = self.end_state(b, next, ends)?;
+        let readings = match (&mut self.sensing, &self.cache) {
+            (Some(s), Some(c)) => Some(s.sample(
+                &self.dynamics,
+                &self.x,
+                &c.r_bi,
+                &ended.air,
+                &b.inputs,
+                &b.wind,
+            )),
+            _ => None,
+        };
+        Ok(PendingEnd { ended, readings })
+    }
+
+    /// The rest of [`Simulator::end_step_begin`]: the estimator on the readings (if they
+    /// are still pending), and the record.
+    pub(super) fn end_step_finish(&mut self, b: &StepStart, p: PendingEnd) {
+        let est = self.sensing.as_mut().map(|s| {
+            if let Some(y) = &p.readings {
+                s.filter_step(y);
+            }
+            s.record(&b.cmd.path)
+        });
+        self.record_step(b, &p.ended, est);
+    }
+
+    /// The new state `next` of the step begun as `b`, what the next step reuses (from
+    /// `ends`) and the lateral error; an error if the state is not finite.
+    #[inline(always)]
+    fn end_state(
+        &mut self,
+        b: &StepStart,
+        next: State,
+        ends: impl FnOnce(&State) -> StepEnd,
+    ) -> Result<Ended> {
         self.t += self.dynamics.dt();
         if !next.iter().all(|v| v.is_finite()) {
             self.cache = None;
@@ -432,35 +488,41 @@ impl Simulator {
             r_bi: r1,
             kin: kin1,
             air: air1,
-            wind,
+            wind: b.wind,
         });
         let pos1 = Vector3::new(self.x[state::PN], self.x[state::PE], self.x[state::PD]);
         // The orbit distance is kept for the next step's command only when that command
         // reads this (true) position: with sensors it reads the estimated one.
         let lateral_error = self
             .guide
-            .lateral_error(&cmd, &pos1, self.sensing.is_none());
-        let est = match &mut self.sensing {
-            Some(s) => Some(s.after_step(
-                &self.dynamics,
-                &self.x,
-                &r1,
-                &air1,
-                &inputs,
-                &wind,
-                &cmd.path,
-            )),
-            None => None,
-        };
+            .lateral_error(&b.cmd, &pos1, self.sensing.is_none());
+        Ok(Ended {
+            kin: kin1,
+            air: air1,
+            lateral_error,
+        })
+    }
+
+    /// The record of the step begun as `b` and ended as `e` (kept as
+    /// [`Simulator::last`]), with the estimate `est` when flown on sensors.
+    #[inline(always)]
+    fn record_step(&mut self, b: &StepStart, e: &Ended, est: Option<EstRecord>) {
+        let StepStart {
+            cmd,
+            wind,
+            out,
+            inputs,
+            ..
+        } = *b;
         self.last = Some(StepRecord {
             t: self.t,
             state: self.x,
             inputs,
-            euler: [kin1.phi, kin1.theta, kin1.psi],
-            va: air1.va,
-            alpha: air1.alpha,
-            beta: air1.beta,
-            chi: kin1.chi,
+            euler: [e.kin.phi, e.kin.theta, e.kin.psi],
+            va: e.air.va,
+            alpha: e.air.alpha,
+            beta: e.air.beta,
+            chi: e.kin.chi,
             chi_c: out.chi_c,
             phi_c: out.phi_c,
             psi_c: out.psi_c,
@@ -469,10 +531,25 @@ impl Simulator {
             va_c: cmd.va_c,
             segment: cmd.index,
             kind: kind_code(cmd.kind),
-            lateral_error,
+            lateral_error: e.lateral_error,
             wind_ned: wind,
             est,
         });
-        Ok(())
     }
+}
+
+/// What the end of a step formed for the new state (its rotation is in the step cache).
+#[derive(Clone, Copy)]
+pub(super) struct Ended {
+    kin: Kinematics,
+    air: AirData,
+    lateral_error: f64,
+}
+
+/// A step between [`Simulator::end_step_begin`] and [`Simulator::end_step_finish`].
+#[derive(Clone, Copy)]
+pub(super) struct PendingEnd {
+    ended: Ended,
+    /// The sensors' readings of the new state, while the estimator has not run on them.
+    pub(super) readings: Option<Readings>,
 }
