@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import wingslevel as wl
 from wingslevel.compare import paper_tables
+from wingslevel.testing import assert_flights_equal
 
 WIND = (0.0, 3.0, 0.0)  # 3 m/s from the west
 
@@ -93,13 +94,7 @@ def test_batch_results_equal_single_runs_field_by_field(
     lengths = {len(b.t) for b in batch}
     assert (len(lengths) > 1) == until_plan_end
     for b, s in zip(batch, singles, strict=True):
-        for f in dataclasses.fields(wl.FlightResult):
-            got, want = getattr(b, f.name), getattr(s, f.name)
-            if isinstance(want, np.ndarray):
-                assert got.dtype == want.dtype and got.shape == want.shape, f.name
-                np.testing.assert_array_equal(got, want, err_msg=f.name)
-            else:
-                assert got == want, f.name
+        assert_flights_equal(b, s)
     assert wl.run_batch([], duration, until_plan_end, every) == []
 
 
@@ -117,12 +112,7 @@ def test_batch_results_pickle_and_copy_as_plain_single_flights(aerosonde: wl.Air
     assert len(blob) < 3 * own  # not the 16 flights' columns
     for copy_ in (pickle.loads(blob), copy.deepcopy(one), copy.copy(one)):
         assert type(copy_) is wl.FlightResult
-        for f in dataclasses.fields(wl.FlightResult):
-            got, want = getattr(copy_, f.name), getattr(one, f.name)
-            if isinstance(want, np.ndarray):
-                np.testing.assert_array_equal(got, want, err_msg=f.name)
-            else:
-                assert got == want, f.name
+        assert_flights_equal(copy_, one)
     # fields can be set and replaced as on any FlightResult
     changed = dataclasses.replace(one, end="duration", autopilot="mine")
     assert changed.autopilot == "mine"

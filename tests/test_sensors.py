@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 import wingslevel as wl
+from wingslevel.testing import assert_flights_equal
 
 
 @pytest.fixture(scope="module")
@@ -71,13 +70,7 @@ def test_thinned_batch_with_sensors_equals_single_runs_field_by_field(setup, mix
     batch = wl.run_batch(make(), 12.0, False, record_every=10)
     singles = [s.run(12.0, False, record_every=10) for s in make()]
     for b, one in zip(batch, singles, strict=True):
-        for f in dataclasses.fields(wl.FlightResult):
-            got, want = getattr(b, f.name), getattr(one, f.name)
-            if isinstance(want, np.ndarray):
-                assert got.dtype == want.dtype and got.shape == want.shape, f.name
-                np.testing.assert_array_equal(got, want, err_msg=f.name)
-            else:
-                assert got == want, f.name
+        assert_flights_equal(b, one)
     # the estimate is not the truth with sensors
     assert not np.array_equal(batch[0].est_euler, batch[0].euler)
     assert not np.array_equal(batch[2].est_position, batch[2].state[:, :3])

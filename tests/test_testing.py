@@ -93,3 +93,10 @@ def test_plugin_fixtures_in_a_user_suite(pytester: pytest.Pytester) -> None:
     )
     res = pytester.runpytest_inprocess("-p", "no:cacheprovider", "-p", "no:nbmake")
     res.assert_outcomes(passed=1)
+
+
+def test_assert_flights_equal_compares_every_field() -> None:
+    from wingslevel import testing
+
+    fields = {f.name for f in dataclasses.fields(wl.FlightResult)}
+    assert set(testing._ARRAYS) | set(testing._OTHERS) == fields

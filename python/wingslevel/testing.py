@@ -44,13 +44,25 @@ __all__ = [
     "wl_trim",
 ]
 
-_ARRAYS = HISTORY_COLUMNS
+_ARRAYS = (
+    *HISTORY_COLUMNS,
+    "est_euler",
+    "est_chi",
+    "est_position",
+    "est_va",
+    "est_beta",
+    "beta_est",
+    "est_lateral_error",
+)
+#: The other fields of a flight, compared with ``==``.
+_OTHERS = ("end", "autopilot", "plan", "aircraft", "command_names", "segments", "events")
 
 
 def assert_flights_equal(
     a: wl.FlightResult, b: wl.FlightResult, *, rtol: float = 0.0, atol: float = 0.0
 ) -> None:
-    """Assert two flights are equal: every history, the end reason and the names.
+    """Assert two flights are equal: every field (histories, estimated columns, end
+    reason, names, segments and events).
 
     Parameters
     ----------
@@ -65,7 +77,7 @@ def assert_flights_equal(
     AssertionError
         Naming the first field that differs, the first sample and the largest difference.
     """
-    for name in ("end", "autopilot", "plan", "aircraft"):
+    for name in _OTHERS:
         va, vb = getattr(a, name), getattr(b, name)
         if va != vb:
             raise AssertionError(f"flights differ in `{name}`: {va!r} != {vb!r}")
@@ -73,6 +85,8 @@ def assert_flights_equal(
         x, y = np.asarray(getattr(a, name)), np.asarray(getattr(b, name))
         if x.shape != y.shape:
             raise AssertionError(f"flights differ in `{name}` shape: {x.shape} != {y.shape}")
+        if x.dtype != y.dtype:
+            raise AssertionError(f"flights differ in `{name}` dtype: {x.dtype} != {y.dtype}")
         if (rtol == 0.0 and atol == 0.0) or x.dtype.kind not in "fc":
             same = (x == y) | (np.isnan(x) & np.isnan(y)) if x.dtype.kind == "f" else x == y
         else:
