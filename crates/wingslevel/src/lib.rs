@@ -27,6 +27,7 @@ pub mod lane;
 pub mod linear;
 pub mod math;
 pub mod params;
+pub mod prefetch;
 pub mod sensing;
 pub mod sensors;
 pub mod sim;

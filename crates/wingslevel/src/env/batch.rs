@@ -5,6 +5,7 @@ use super::options::ResetParams;
 use super::survey::{SurveyEnv, step_group};
 use crate::error::Result;
 use crate::lane::LANES;
+use crate::prefetch::prefetch;
 use rayon::prelude::*;
 
 /// Rows per rayon task of [`step_many`].
@@ -48,8 +49,14 @@ pub fn step_many(
                 *o = r;
             }
         };
+        // Each call streams every environment through the cache: load the next group's
+        // while this one computes (a hint only, see `prefetch`).
+        let (ahead, len) = (es.as_ptr(), es.len());
         for (j, (e, o)) in es.iter_mut().zip(os.iter_mut()).enumerate() {
             let i = k * CHUNK + j;
+            if j % LANES == 0 && j + LANES < len {
+                prefetch(ahead.wrapping_add(j + LANES), LANES.min(len - j - LANES));
+            }
             match &resets[i] {
                 Some(r) => match e.reset(r) {
                     Ok(v) => *o = v,
