@@ -35,19 +35,19 @@ pub fn step_many(
         let mut first = Ok(());
         // Resets one by one (in index order, for the first error), steps in groups of
         // `LANES` through the one closed-loop step over a group.
-        let mut group: Vec<(&mut SurveyEnv, &mut Outcome, &[f64])> = Vec::with_capacity(LANES);
-        let flush = |group: &mut Vec<(&mut SurveyEnv, &mut Outcome, &[f64])>| {
-            let acts: Vec<&[f64]> = group.iter().map(|g| g.2).collect();
-            let mut es: Vec<&mut SurveyEnv> = Vec::with_capacity(group.len());
-            let mut os: Vec<&mut Outcome> = Vec::with_capacity(group.len());
-            for (e, o, _) in group.drain(..) {
-                es.push(e);
-                os.push(o);
-            }
-            let res = step_group(&mut es, &acts);
-            for (o, r) in os.into_iter().zip(res) {
+        // The group being formed, in three parallel buffers reused by every flush.
+        let mut group: Vec<&mut SurveyEnv> = Vec::with_capacity(LANES);
+        let mut outs: Vec<&mut Outcome> = Vec::with_capacity(LANES);
+        let mut acts: Vec<&[f64]> = Vec::with_capacity(LANES);
+        let flush = |group: &mut Vec<&mut SurveyEnv>,
+                     outs: &mut Vec<&mut Outcome>,
+                     acts: &mut Vec<&[f64]>| {
+            let res = step_group(group, acts);
+            for (o, r) in outs.drain(..).zip(res) {
                 *o = r;
             }
+            group.clear();
+            acts.clear();
         };
         // Each call streams every environment through the cache: load the next group's
         // while this one computes (a hint only, see `prefetch`).
@@ -67,15 +67,17 @@ pub fn step_many(
                     }
                 },
                 None => {
-                    group.push((e, o, &actions[i * dim..(i + 1) * dim]));
+                    group.push(e);
+                    outs.push(o);
+                    acts.push(&actions[i * dim..(i + 1) * dim]);
                     if group.len() == LANES {
-                        flush(&mut group);
+                        flush(&mut group, &mut outs, &mut acts);
                     }
                 }
             }
         }
         if !group.is_empty() {
-            flush(&mut group);
+            flush(&mut group, &mut outs, &mut acts);
         }
         first
     };
