@@ -11,7 +11,7 @@ use crate::error::{Error, Result};
 use crate::guidance::{Follower, Path, SegmentKind, lateral_error};
 use crate::image::{Convention, image_error};
 use crate::lane::LANES;
-use crate::sim::group::{InputOverride, LawLanes, same_aircraft, step_group as step_simulators};
+use crate::sim::group::{HeldLanes, InputOverride, same_aircraft, step_group as step_simulators};
 use crate::sim::{Simulator, kind_code};
 use crate::state::{self, Inputs, State, wrap_pi};
 use nalgebra::Vector3;
@@ -352,8 +352,9 @@ pub fn step_group(envs: &mut [&mut SurveyEnv], actions: &[&[f64]]) -> [Outcome; 
     {
         let mut sims: Vec<&mut Simulator> = envs.iter_mut().map(|e| &mut e.sim).collect();
         let share_lanes = same_aircraft(&sims);
-        // The autopilots' laws held in lanes over the sub-steps, released at the end.
-        let mut laws = LawLanes::default();
+        // The autopilots' laws (and any filters) held in lanes over the sub-steps, released
+        // at the end.
+        let mut held = HeldLanes::default();
         for sub in 0..decimation {
             let mut active = [0usize; LANES];
             let mut overrides: [InputOverride; LANES] = [None; LANES];
@@ -374,7 +375,7 @@ pub fn step_group(envs: &mut [&mut SurveyEnv], actions: &[&[f64]]) -> [Outcome; 
                 &active[..n_active],
                 &overrides[..n_active],
                 share_lanes,
-                &mut laws,
+                &mut held,
             );
             for (ended, &k) in results.into_iter().zip(&active[..n_active]) {
                 let limits = cfg[k].map_or([1.0; 3], |c| c.1);
@@ -397,7 +398,7 @@ pub fn step_group(envs: &mut [&mut SurveyEnv], actions: &[&[f64]]) -> [Outcome; 
                 }
             }
         }
-        laws.release(&mut sims);
+        held.release(&mut sims);
     }
     let mut out = [Outcome::default(); LANES];
     for (k, e) in envs.iter_mut().enumerate() {

@@ -44,7 +44,8 @@ use crate::lane::isa::{self, on_level};
 use crate::lane::{F4, LANES, Lane};
 use crate::sensors::{Readings, SensorConfig, rot_z};
 use crate::state::{self, State};
-use covariance::{Covariance, Jacobian, Products};
+pub(crate) use covariance::Covariance;
+use covariance::{Jacobian, Products};
 use nalgebra::{Matrix3, Quaternion, SMatrix, SVector, UnitQuaternion, Vector3};
 use std::cell::RefCell;
 use std::collections::VecDeque;
@@ -551,53 +552,74 @@ pub(crate) fn step_filters<L: Lane>(
     }
 }
 
-/// The lanes of [`step_group`]: the group's covariances and the propagation's scratch
-/// (about 30 KB, kept per thread rather than cleared on the stack at every step).
-struct GroupLanes {
-    cov: Covariance<F4>,
+/// The propagation's scratch of [`step_group_held`] (about 16 KB, kept per thread rather
+/// than cleared on the stack at every step).
+struct Scratch {
     fp: Products<F4>,
     fpf: Products<F4>,
 }
 
 thread_local! {
-    static GROUP_LANES: RefCell<Option<Box<GroupLanes>>> = const { RefCell::new(None) };
+    static SCRATCH: RefCell<Option<Box<Scratch>>> = const { RefCell::new(None) };
 }
 
-/// [`step_filters`] for 2 to [`LANES`] filters with the same step, in the lanes of
-/// [`F4`] (compiled for AVX2 when the processor has it): their covariances gathered into
-/// lanes, stepped, and written back.
-pub(crate) fn step_group(ests: &mut [&mut Estimator], ys: &[&Readings]) {
-    GROUP_LANES.with_borrow_mut(|slot| {
+/// The covariances of 1 to [`LANES`] filters gathered into the lanes of [`F4`] (lane `l`
+/// that of `ests[l]`, the lanes beyond repeating the first), for [`step_group_held`].
+pub(crate) fn gather_covariances(ests: &[&mut Estimator]) -> Box<Covariance<F4>> {
+    let n = ests.len();
+    assert!((1..=LANES).contains(&n));
+    let src = |l: usize| if l < n { l } else { 0 };
+    Box::new(Covariance {
+        c: std::array::from_fn(|j| {
+            std::array::from_fn(|i| F4::from_fn(|l| ests[src(l)].cov.c[j][i]))
+        }),
+    })
+}
+
+/// Lane `l` of `cov` written back into `est`'s own covariance.
+pub(crate) fn write_back_covariance(cov: &Covariance<F4>, l: usize, est: &mut Estimator) {
+    for (col, lanes) in est.cov.c.iter_mut().zip(&cov.c) {
+        for (v, x) in col.iter_mut().zip(lanes) {
+            *v = x.lane(l);
+        }
+    }
+}
+
+/// [`step_filters`] for 2 to [`LANES`] filters with the same step, their covariances held
+/// in the lanes of `cov` ([`gather_covariances`]; while they are held there, the filters'
+/// own covariances are stale), compiled for AVX2 when the processor has it.
+pub(crate) fn step_group_held(
+    ests: &mut [&mut Estimator],
+    ys: &[&Readings],
+    cov: &mut Covariance<F4>,
+) {
+    SCRATCH.with_borrow_mut(|slot| {
         let g = slot.get_or_insert_with(|| {
             let zero = [[F4::splat(0.0); N]; 12];
-            Box::new(GroupLanes {
-                cov: Covariance {
-                    c: [[F4::splat(0.0); N]; N],
-                },
+            Box::new(Scratch {
                 fp: zero,
                 fpf: zero,
             })
         });
         on_level!(isa::active(), |ests: &mut [&mut Estimator] = ests,
                                   ys: &[&Readings] = ys,
-                                  g: &mut GroupLanes = g| -> () {
-            let n = ests.len();
-            let src = |l: usize| if l < n { l } else { 0 };
-            for (j, col) in g.cov.c.iter_mut().enumerate() {
-                for (i, v) in col.iter_mut().enumerate() {
-                    *v = F4::from_fn(|l| ests[src(l)].cov.c[j][i]);
-                }
-            }
-            step_filters(ests, ys, &mut g.cov, &mut g.fp, &mut g.fpf);
-            for (l, e) in ests.iter_mut().enumerate() {
-                for (col, lanes) in e.cov.c.iter_mut().zip(&g.cov.c) {
-                    for (v, x) in col.iter_mut().zip(lanes) {
-                        *v = x.lane(l);
-                    }
-                }
-            }
+                                  cov: &mut Covariance<F4> = cov,
+                                  g: &mut Scratch = g| -> () {
+            step_filters(ests, ys, cov, &mut g.fp, &mut g.fpf);
         })
     })
+}
+
+/// [`step_filters`] for 2 to [`LANES`] filters with the same step, in the lanes of
+/// [`F4`]: their covariances gathered into lanes, stepped ([`step_group_held`]), and
+/// written back.
+#[cfg(test)]
+pub(crate) fn step_group(ests: &mut [&mut Estimator], ys: &[&Readings]) {
+    let mut cov = gather_covariances(ests);
+    step_group_held(ests, ys, &mut cov);
+    for (l, e) in ests.iter_mut().enumerate() {
+        write_back_covariance(&cov, l, e);
+    }
 }
 
 /// `[a]x`, the cross-product matrix.

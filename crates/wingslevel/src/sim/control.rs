@@ -85,6 +85,12 @@ struct Held {
 }
 
 impl LawLanes {
+    /// Whether laws are held.
+    #[inline]
+    pub(super) fn holds(&self) -> bool {
+        self.held.is_some()
+    }
+
     /// Write the held law states back into the simulators' autopilots (`sims`: the slice
     /// the group's steps were given) and hold nothing.
     #[inline]

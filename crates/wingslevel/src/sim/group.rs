@@ -10,23 +10,23 @@
 //! simulators of the group fly the same aircraft with the same step, the Dryden gusts
 //! (`WindModel::sample_lanes`, in the usual case of short normalised steps), the
 //! followers' course commands and the autopilots' law (`control`, the law's settings and
-//! states held in lanes across the steps, [`LawLanes`]) and the RK4s (with the rotation,
+//! states held in lanes across the steps, [`HeldLanes`]) and the RK4s (with the rotation,
 //! kinematics and air data of the new states) are made in lanes
 //! (`Dynamics::step4_from`, bit-identical lane by lane to [`Dynamics::step_from`]), and so
-//! is the covariance work of their error-state filters (`estimator::step_group`), else
+//! is the covariance work of their error-state filters (their covariances held in lanes
+//! too), else
 //! one by one; the path manager's switching, the sensors, the filters' nominal states and
 //! the survey supervisor stay per simulator. Which path runs never changes a bit of the
 //! result.
 
-pub use super::control::LawLanes;
 use super::control::control_lanes;
+pub use super::held::HeldLanes;
 use super::history::History;
 use super::run_loop::{RunEnd, RunLoop};
 use super::simulator::Simulator;
 use super::step::{ControlInputs, PendingEnd, StepEnd, StepStart};
 use crate::dynamics::{Air4, AirData, Dynamics, air4_on};
 use crate::error::Result;
-use crate::estimator;
 use crate::guidance::PathCommand;
 use crate::lane::{F4, LANES, V3, isa};
 use crate::state::{Inputs, State};
@@ -51,9 +51,10 @@ pub fn same_aircraft(sims: &[&mut Simulator]) -> bool {
 /// aircraft with the same step ([`same_aircraft`]). Result `j` is that of
 /// `sims[active[j]]` (its record then in [`Simulator::last`]), bit-identical to the
 /// simulator's step alone. The followers and autopilots of a group of two or more that
-/// share lanes run in lanes, their law settings and states held in `laws` across steps
-/// with the same `sims` and `active` ([`LawLanes`]: release it into `sims` before their
-/// autopilots are read or changed, and at the end).
+/// share lanes run in lanes, their law settings and states held in `held` across steps
+/// with the same `sims` and `active`, and so do the covariances of their error-state
+/// filters ([`HeldLanes`]: release it into `sims` before their autopilots or filters are
+/// read or changed, and at the end).
 ///
 /// # Panics
 /// If more than [`LANES`] simulators are active, or `overrides` is neither empty nor one
@@ -63,7 +64,7 @@ pub fn step_group(
     active: &[usize],
     overrides: &[InputOverride<'_>],
     share_lanes: bool,
-    laws: &mut LawLanes,
+    held: &mut HeldLanes,
 ) -> [Result<()>; LANES] {
     let n = active.len();
     assert!(n <= LANES, "at most {LANES} simulators in a group");
@@ -71,7 +72,7 @@ pub fn step_group(
     let mut results: [Result<()>; LANES] = std::array::from_fn(|_| Ok(()));
     let over = |j: usize| overrides.get(j).copied().flatten();
     if n < 2 || !share_lanes {
-        laws.release(sims);
+        held.release(sims);
         for (j, &i) in active.iter().enumerate() {
             let s = &mut *sims[i];
             let mut start = None;
@@ -136,7 +137,7 @@ pub fn step_group(
         let first = inputs.lane(0);
         inputs.set_lane(l, &first);
     }
-    let outs = control_lanes(sims, active, &inputs, laws);
+    let outs = control_lanes(sims, active, &inputs, &mut held.laws);
     let mut starts = [None::<StepStart>; LANES];
     for (j, &i) in active.iter().enumerate() {
         let (cmd, air) = sensed[j].expect("sensed");
@@ -181,52 +182,13 @@ pub fn step_group(
             Err(e) => results[j] = Err(e),
         }
     }
-    filters_in_lanes(sims, active, &mut pending);
+    held.filters.step(sims, active, &mut pending);
     for (j, &i) in active.iter().enumerate() {
         if let Some(p) = pending[j].take() {
             sims[i].end_step_finish(starts[j].as_ref().expect("begun"), p);
         }
     }
     results
-}
-
-/// The error-state filters of the group's simulators `sims[active[j]]` whose readings
-/// are pending in `pending[j]`, stepped together in lanes when there are two or more
-/// (their readings then marked as used); else left to each simulator.
-fn filters_in_lanes(
-    sims: &mut [&mut Simulator],
-    active: &[usize],
-    pending: &mut [Option<PendingEnd>; LANES],
-) {
-    let waiting = |p: &Option<PendingEnd>| p.as_ref().is_some_and(|p| p.readings.is_some());
-    if pending.iter().filter(|p| waiting(p)).count() < 2 {
-        return;
-    }
-    let mut ests = Vec::with_capacity(LANES);
-    let mut ys = Vec::with_capacity(LANES);
-    let mut used = [false; LANES];
-    for (i, s) in sims.iter_mut().enumerate() {
-        let Some(j) = active.iter().position(|&a| a == i) else {
-            continue;
-        };
-        let (Some(p), Some(sensing)) = (&pending[j], s.sensing.as_mut()) else {
-            continue;
-        };
-        if let (Some(y), Some(f)) = (&p.readings, sensing.error_state_mut()) {
-            ests.push(f);
-            ys.push(y);
-            used[j] = true;
-        }
-    }
-    if ests.len() >= 2 {
-        estimator::step_group(&mut ests, &ys);
-        drop(ys);
-        for (p, u) in pending.iter_mut().zip(used) {
-            if let (Some(p), true) = (p.as_mut(), u) {
-                p.readings = None;
-            }
-        }
-    }
 }
 
 /// Fly the simulators `sims` (at most [`LANES`]) in lock step, `runs[i]` the bookkeeping
@@ -253,7 +215,7 @@ pub(super) fn fly_group(
         }
     }
     let mut lane_overrides: [InputOverride<'_>; LANES] = [None; LANES];
-    let mut laws = LawLanes::default();
+    let mut held = HeldLanes::default();
     loop {
         for (r, o) in flying.iter_mut().zip(out.iter_mut()) {
             if r.as_ref().is_some_and(RunLoop::done) {
@@ -282,7 +244,7 @@ pub(super) fn fly_group(
             &active[..n_active],
             overrides_now,
             share_lanes,
-            &mut laws,
+            &mut held,
         );
         for (ended, &i) in results.into_iter().zip(&active[..n_active]) {
             let r = flying[i].as_mut().expect("active run");
@@ -296,7 +258,7 @@ pub(super) fn fly_group(
             }
         }
     }
-    laws.release(sims);
+    held.release(sims);
     out.into_iter()
         .map(|o| o.expect("every run ends"))
         .collect()

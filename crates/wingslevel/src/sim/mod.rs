@@ -13,7 +13,9 @@
 
 pub mod batch;
 mod control;
+mod filter_lanes;
 pub mod group;
+mod held;
 pub mod history;
 pub mod record;
 mod run_loop;

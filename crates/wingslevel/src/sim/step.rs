@@ -2,7 +2,7 @@
 //! dynamics ([`Simulator::begin_step`], giving a [`StepStart`]), errors, estimate and record
 //! after it ([`Simulator::end_step`]), with what the next step reuses.
 
-use super::group::{LawLanes, step_group};
+use super::group::{HeldLanes, step_group};
 use super::record::{StepRecord, kind_code};
 use super::simulator::Simulator;
 use crate::autopilot::{ApOutput, Measured};
@@ -240,13 +240,13 @@ impl Simulator {
         &mut self,
         override_inputs: Option<&dyn Fn(&Inputs) -> Inputs>,
     ) -> Result<StepRecord> {
-        let mut laws = LawLanes::default();
+        let mut held = HeldLanes::default();
         let [ended, ..] = step_group(
             &mut [&mut *self],
             &[0],
             &[override_inputs],
             false,
-            &mut laws,
+            &mut held,
         );
         ended?;
         Ok(*self.last.as_ref().expect("just recorded"))

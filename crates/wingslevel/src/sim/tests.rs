@@ -490,4 +490,68 @@ mod sensors {
             assert_eq!(b.est, s.est);
         }
     }
+
+    /// The bits of every filter's covariance (`None`: no error-state filter).
+    fn covariance_bits(s: &Simulator) -> Option<Vec<u64>> {
+        let e = s.sensing()?.estimator()?;
+        Some(e.covariance().iter().map(|v| v.to_bits()).collect())
+    }
+
+    /// A group's error-state covariances are held in lanes across its steps and written
+    /// back when the set of filters changes and at the end: in mixed groups (no sensors,
+    /// the chapter-8 filter, error-state filters), with a flight that ends early (its
+    /// plan), and over two batches in a row, every history, estimate and final covariance
+    /// equals the single runs' bit for bit.
+    #[test]
+    fn held_filter_lanes_give_the_bits_of_single_runs() {
+        use crate::estimator::EstimatorKind;
+        use crate::guidance::plans::Circle;
+        let make = |i: u64| {
+            let mut s = if i == 3 {
+                let plan = Circle {
+                    turns: Some(0.02),
+                    ..Circle::default()
+                }
+                .plan()
+                .unwrap();
+                designed_sim(0.01, AutopilotConfig::aotc(), &plan, light_gusts(i), i)
+            } else {
+                rect(i)
+            };
+            let suite = match i {
+                1 => SensorSuite::Ideal,
+                4 => {
+                    let SensorSuite::Real(mut c) = SensorSuite::preset("hobby").unwrap() else {
+                        unreachable!("hobby is a real sensor set")
+                    };
+                    c.estimator = EstimatorKind::BeardCh8;
+                    SensorSuite::Real(c)
+                }
+                _ => SensorSuite::preset(if i % 2 == 0 { "vn200" } else { "hobby" }).unwrap(),
+            };
+            s.set_sensors(suite).unwrap();
+            s
+        };
+        let n = 7;
+        let mut single: Vec<_> = (0..n).map(make).collect();
+        let mut sims: Vec<_> = (0..n).map(make).collect();
+        for _ in 0..2 {
+            let ones: Vec<_> = single
+                .iter_mut()
+                .map(|s| s.run(4.0, true, 7).unwrap().0)
+                .collect();
+            let batch = run_batch(&mut sims, 4.0, true, 7);
+            for (k, (b, s)) in batch.into_iter().zip(&ones).enumerate() {
+                let b = b.unwrap().0;
+                assert_eq!(history_bits(&b), history_bits(s), "flight {k}");
+                assert_eq!(b.est, s.est, "flight {k}");
+            }
+            for (k, (a, b)) in sims.iter().zip(&single).enumerate() {
+                assert_eq!(covariance_bits(a), covariance_bits(b), "flight {k}");
+            }
+        }
+        // The mix is what it says: one flight ended early, filters of both kinds.
+        assert!(single[3].manager().finished());
+        assert!(covariance_bits(&single[0]).is_some() && covariance_bits(&single[4]).is_none());
+    }
 }

@@ -1,0 +1,129 @@
+//! The error-state filters of a group in lanes ([`FilterLanes`]): their covariances held
+//! in the lanes of [`F4`] across the group's steps, the nominal states per filter.
+
+use super::simulator::Simulator;
+use super::step::PendingEnd;
+use crate::estimator::{self, Covariance};
+use crate::lane::{F4, LANES};
+
+/// The covariances of a group's error-state filters in lanes, held across the group's
+/// steps: gathering them from the filters and writing them back at every step cost about
+/// 1,800 instructions per aircraft-step, a tenth of a `vn200` step. While held, the
+/// covariances in the simulators' filters are stale: [`FilterLanes::release`] writes them
+/// back, and must be called before anything reads or changes those filters (the group's
+/// step calls it whenever another set of filters steps, the group runs at their end).
+/// Holds nothing by default.
+#[derive(Debug, Default)]
+pub struct FilterLanes {
+    held: Option<Held>,
+}
+
+#[derive(Debug)]
+struct Held {
+    /// The simulators (indices into the group's slice) whose filters are in lanes, lane
+    /// by lane.
+    members: [usize; LANES],
+    n: usize,
+    cov: Box<Covariance<F4>>,
+}
+
+impl FilterLanes {
+    /// Whether covariances are held.
+    #[inline]
+    pub(super) fn holds(&self) -> bool {
+        self.held.is_some()
+    }
+
+    /// Write the held covariances back into the simulators' filters (`sims`: the slice
+    /// the group's steps were given) and hold nothing.
+    #[inline]
+    pub fn release(&mut self, sims: &mut [&mut Simulator]) {
+        if self.held.is_some() {
+            self.write_back(sims);
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn write_back(&mut self, sims: &mut [&mut Simulator]) {
+        if let Some(h) = self.held.take() {
+            for (l, &i) in h.members[..h.n].iter().enumerate() {
+                if let Some(f) = sims[i].sensing.as_mut().and_then(|s| s.error_state_mut()) {
+                    estimator::write_back_covariance(&h.cov, l, f);
+                }
+            }
+        }
+    }
+
+    /// The error-state filters of the group's simulators `sims[active[j]]` whose readings
+    /// are pending in `pending[j]`, stepped together in lanes when there are two or more
+    /// (their readings then marked as used); else left to each simulator (and nothing is
+    /// held). Out of line: the closed-loop step without sensors does not carry its code.
+    #[inline(never)]
+    pub(super) fn step(
+        &mut self,
+        sims: &mut [&mut Simulator],
+        active: &[usize],
+        pending: &mut [Option<PendingEnd>; LANES],
+    ) {
+        // The members this step, in the order of `sims`.
+        let mut members = [0usize; LANES];
+        let mut lane_of = [None::<usize>; LANES];
+        let mut n = 0;
+        for (i, s) in sims.iter().enumerate() {
+            let Some(j) = active.iter().position(|&a| a == i) else {
+                continue;
+            };
+            let waiting = pending[j].as_ref().is_some_and(|p| p.readings.is_some());
+            if waiting && s.sensing.as_ref().is_some_and(|s| s.has_error_state()) {
+                members[n] = i;
+                lane_of[j] = Some(n);
+                n += 1;
+            }
+        }
+        let same = self
+            .held
+            .as_ref()
+            .is_some_and(|h| h.members[..h.n] == members[..n]);
+        if !same {
+            self.release(sims);
+        }
+        if n < 2 {
+            return;
+        }
+        let mut ests = Vec::with_capacity(LANES);
+        let mut ys = Vec::with_capacity(LANES);
+        for (i, s) in sims.iter_mut().enumerate() {
+            if !members[..n].contains(&i) {
+                continue;
+            }
+            let j = active
+                .iter()
+                .position(|&a| a == i)
+                .expect("a member is active");
+            let (Some(p), Some(f)) = (
+                &pending[j],
+                s.sensing.as_mut().and_then(|s| s.error_state_mut()),
+            ) else {
+                unreachable!("a member has pending readings and an error-state filter")
+            };
+            ests.push(f);
+            ys.push(p.readings.as_ref().expect("pending readings"));
+        }
+        let held = match &mut self.held {
+            Some(h) => h,
+            None => self.held.insert(Held {
+                members,
+                n,
+                cov: estimator::gather_covariances(&ests),
+            }),
+        };
+        estimator::step_group_held(&mut ests, &ys, &mut held.cov);
+        drop(ys);
+        for (p, l) in pending.iter_mut().zip(lane_of) {
+            if let (Some(p), Some(_)) = (p.as_mut(), l) {
+                p.readings = None;
+            }
+        }
+    }
+}

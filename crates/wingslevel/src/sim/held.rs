@@ -1,0 +1,35 @@
+//! What a group of simulators holds in lanes across its steps ([`HeldLanes`]).
+
+use super::control::LawLanes;
+use super::filter_lanes::FilterLanes;
+use super::simulator::Simulator;
+
+/// What a group's steps ([`super::group::step_group`]) hold in lanes from one step to the
+/// next, for steps with the same simulators: the autopilots' laws ([`LawLanes`]) and the
+/// error-state filters' covariances ([`FilterLanes`]). While held, those parts of the
+/// simulators are stale: [`HeldLanes::release`] writes them back, and must be called
+/// before anything reads or changes the simulators' autopilots or filters, and at the end.
+/// Holds nothing by default.
+#[derive(Debug, Default)]
+pub struct HeldLanes {
+    pub(super) laws: LawLanes,
+    pub(super) filters: FilterLanes,
+}
+
+impl HeldLanes {
+    /// Write everything held back into the simulators (`sims`: the slice the group's
+    /// steps were given) and hold nothing.
+    #[inline]
+    pub fn release(&mut self, sims: &mut [&mut Simulator]) {
+        if self.laws.holds() || self.filters.holds() {
+            self.write_back(sims);
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn write_back(&mut self, sims: &mut [&mut Simulator]) {
+        self.laws.release(sims);
+        self.filters.release(sims);
+    }
+}
