@@ -67,9 +67,9 @@ fn tail_on(
 /// settings and the states of the autopilots of the active simulators (gathering them at
 /// every step cost more than the law itself, ~370 instructions per aircraft-step against
 /// ~160 for the law). While held, the law states in the simulators' autopilots are stale:
-/// [`LawLanes::release`] writes them back, and must be called before anything reads or
-/// changes those autopilots (the group runs call it when their active set changes and at
-/// their end). Holds nothing by default.
+/// [`HeldLanes::release`](super::held::HeldLanes::release) writes them back, and must be
+/// called before anything reads or changes those autopilots (the group runs call it when
+/// their active set changes and at their end). Holds nothing by default.
 #[derive(Debug, Default)]
 pub struct LawLanes {
     held: Option<Held>,
@@ -93,16 +93,9 @@ impl LawLanes {
 
     /// Write the held law states back into the simulators' autopilots (`sims`: the slice
     /// the group's steps were given) and hold nothing.
-    #[inline]
-    pub fn release(&mut self, sims: &mut [&mut Simulator]) {
-        if self.held.is_some() {
-            self.write_back(sims);
-        }
-    }
-
     #[cold]
     #[inline(never)]
-    fn write_back(&mut self, sims: &mut [&mut Simulator]) {
+    pub(super) fn write_back(&mut self, sims: &mut [&mut Simulator]) {
         if let Some(h) = self.held.take() {
             for (j, &i) in h.active[..h.n].iter().enumerate() {
                 sims[i].autopilot.set_law_state(h.st.lane(j));
@@ -117,7 +110,7 @@ impl LawLanes {
             .as_ref()
             .is_some_and(|h| h.active[..h.n] == *active);
         if !same {
-            self.release(sims);
+            self.write_back(sims);
             let n = active.len();
             // Lanes beyond the active ones repeat the first (their results are dropped).
             // Gathered from an array of references (indexing `sims` and `active` in

@@ -9,10 +9,10 @@ use crate::lane::{F4, LANES};
 /// The covariances of a group's error-state filters in lanes, held across the group's
 /// steps: gathering them from the filters and writing them back at every step cost about
 /// 1,800 instructions per aircraft-step, a tenth of a `vn200` step. While held, the
-/// covariances in the simulators' filters are stale: [`FilterLanes::release`] writes them
-/// back, and must be called before anything reads or changes those filters (the group's
-/// step calls it whenever another set of filters steps, the group runs at their end).
-/// Holds nothing by default.
+/// covariances in the simulators' filters are stale: they are written back when another
+/// set of filters steps, and by [`HeldLanes::release`](super::held::HeldLanes::release),
+/// which must be called before anything reads or changes those filters (the group runs
+/// call it at their end). Holds nothing by default.
 #[derive(Debug, Default)]
 pub struct FilterLanes {
     held: Option<Held>,
@@ -36,16 +36,9 @@ impl FilterLanes {
 
     /// Write the held covariances back into the simulators' filters (`sims`: the slice
     /// the group's steps were given) and hold nothing.
-    #[inline]
-    pub fn release(&mut self, sims: &mut [&mut Simulator]) {
-        if self.held.is_some() {
-            self.write_back(sims);
-        }
-    }
-
     #[cold]
     #[inline(never)]
-    fn write_back(&mut self, sims: &mut [&mut Simulator]) {
+    pub(super) fn write_back(&mut self, sims: &mut [&mut Simulator]) {
         if let Some(h) = self.held.take() {
             for (l, &i) in h.members[..h.n].iter().enumerate() {
                 if let Some(f) = sims[i].sensing.as_mut().and_then(|s| s.error_state_mut()) {
@@ -86,7 +79,7 @@ impl FilterLanes {
             .as_ref()
             .is_some_and(|h| h.members[..h.n] == members[..n]);
         if !same {
-            self.release(sims);
+            self.write_back(sims);
         }
         if n < 2 {
             return;

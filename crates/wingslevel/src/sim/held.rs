@@ -21,15 +21,11 @@ impl HeldLanes {
     /// steps were given) and hold nothing.
     #[inline]
     pub fn release(&mut self, sims: &mut [&mut Simulator]) {
-        if self.laws.holds() || self.filters.holds() {
-            self.write_back(sims);
+        if self.laws.holds() {
+            self.laws.write_back(sims);
         }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn write_back(&mut self, sims: &mut [&mut Simulator]) {
-        self.laws.release(sims);
-        self.filters.release(sims);
+        if self.filters.holds() {
+            self.filters.write_back(sims);
+        }
     }
 }
