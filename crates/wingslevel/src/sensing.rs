@@ -202,11 +202,6 @@ impl Sensing {
 
     /// The error-state filter, to be stepped with others in lanes (`None` for the
     /// chapter-8 baseline).
-    pub(crate) fn has_error_state(&self) -> bool {
-        matches!(self.ekf, Filter::ErrorState(_))
-    }
-
-    /// The error-state filter, if that is the estimator.
     pub(crate) fn error_state_mut(&mut self) -> Option<&mut Estimator> {
         match &mut self.ekf {
             Filter::ErrorState(f) => Some(f),

@@ -61,24 +61,24 @@ impl FilterLanes {
     ) {
         // The members this step, in the order of `sims`.
         let mut members = [0usize; LANES];
-        let mut lane_of = [None::<usize>; LANES];
+        let mut stepped = [false; LANES];
         let mut n = 0;
         for (i, s) in sims.iter().enumerate() {
             let Some(j) = active.iter().position(|&a| a == i) else {
                 continue;
             };
             let waiting = pending[j].as_ref().is_some_and(|p| p.readings.is_some());
-            if waiting && s.sensing.as_ref().is_some_and(|s| s.has_error_state()) {
+            if waiting && s.sensing.as_ref().is_some_and(|s| s.estimator().is_some()) {
                 members[n] = i;
-                lane_of[j] = Some(n);
+                stepped[j] = true;
                 n += 1;
             }
         }
-        let same = self
+        let other = self
             .held
             .as_ref()
-            .is_some_and(|h| h.members[..h.n] == members[..n]);
-        if !same {
+            .is_some_and(|h| h.members[..h.n] != members[..n]);
+        if other {
             self.write_back(sims);
         }
         if n < 2 {
@@ -113,8 +113,8 @@ impl FilterLanes {
         };
         estimator::step_group_held(&mut ests, &ys, &mut held.cov);
         drop(ys);
-        for (p, l) in pending.iter_mut().zip(lane_of) {
-            if let (Some(p), Some(_)) = (p.as_mut(), l) {
+        for (p, used) in pending.iter_mut().zip(stepped) {
+            if let (Some(p), true) = (p.as_mut(), used) {
                 p.readings = None;
             }
         }
