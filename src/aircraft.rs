@@ -4,7 +4,9 @@ use crate::errors::BindResult;
 use pyo3::exceptions::{PyAttributeError, PyKeyError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::{Arc, Mutex};
 use wingslevel::AircraftParams;
+use wingslevel::dynamics::Dynamics;
 use wingslevel::params::PRESETS;
 
 /// An aircraft parameter set.
@@ -12,6 +14,9 @@ use wingslevel::params::PRESETS;
 #[derive(Clone)]
 pub struct PyAircraft {
     pub inner: AircraftParams,
+    /// The models built from these parameters, one per integration step
+    /// ([`PyAircraft::model`]), shared by this object's clones.
+    models: Arc<Mutex<Vec<Arc<Dynamics>>>>,
 }
 
 fn value_to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
@@ -32,6 +37,28 @@ fn value_to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyA
 }
 
 impl PyAircraft {
+    /// An aircraft object for the (validated) parameter set `inner`.
+    pub fn new(inner: AircraftParams) -> Self {
+        PyAircraft {
+            inner,
+            models: Arc::default(),
+        }
+    }
+
+    /// The model of this aircraft stepped with `dt` seconds, built once per `dt` and then
+    /// shared: the simulators and environments built from one `Aircraft` object hold one
+    /// model (~0.9 kB each otherwise), and a batch of them is known to fly one aircraft
+    /// without comparing parameters ([`Dynamics::same_model`]).
+    pub fn model(&self, dt: f64) -> wingslevel::Result<Arc<Dynamics>> {
+        let mut models = self.models.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(m) = models.iter().find(|m| m.dt().to_bits() == dt.to_bits()) {
+            return Ok(Arc::clone(m));
+        }
+        let m = Arc::new(Dynamics::new(self.inner.clone(), dt)?);
+        models.push(Arc::clone(&m));
+        Ok(m)
+    }
+
     fn table(&self) -> toml::Table {
         match toml::Value::try_from(&self.inner) {
             Ok(toml::Value::Table(t)) => t,
@@ -45,9 +72,7 @@ impl PyAircraft {
     /// A built-in parameter set by name (see `Aircraft.presets()`).
     #[staticmethod]
     fn preset(name: &str) -> BindResult<Self> {
-        Ok(PyAircraft {
-            inner: AircraftParams::preset(name)?,
-        })
+        Ok(PyAircraft::new(AircraftParams::preset(name)?))
     }
 
     /// Names of the built-in parameter sets.
@@ -59,9 +84,7 @@ impl PyAircraft {
     /// Parse and validate a TOML parameter file's text.
     #[staticmethod]
     fn from_toml(text: &str) -> BindResult<Self> {
-        Ok(PyAircraft {
-            inner: AircraftParams::from_toml(text)?,
-        })
+        Ok(PyAircraft::new(AircraftParams::from_toml(text)?))
     }
 
     /// The parameter set as TOML text (round-trips through `from_toml`).

@@ -90,9 +90,7 @@ impl PyTrim {
     /// Pickled as `trim(aircraft, va, gamma, radius, strict=False)` (trimming is
     /// deterministic: the same solution bit for bit).
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
-        let a = crate::aircraft::PyAircraft {
-            inner: self.aircraft.clone(),
-        };
+        let a = crate::aircraft::PyAircraft::new(self.aircraft.clone());
         let (va, gamma, radius) = (self.inner.va, self.inner.gamma, self.inner.radius);
         crate::pickling::Ctor::new(
             "trim",
@@ -223,9 +221,7 @@ getters!(
     /// Pickled as `linear_model(aircraft, trim)`.
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
         let t = self.trim.clone();
-        let a = PyAircraft {
-            inner: t.aircraft.clone(),
-        };
+        let a = PyAircraft::new(t.aircraft.clone());
         crate::pickling::Ctor::new("linear_model", move |py| crate::py_tuple!(py; a, t))
             .reduce(py)
     }

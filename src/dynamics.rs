@@ -155,9 +155,7 @@ impl PyDynamics {
     /// The aircraft parameter set.
     #[getter]
     fn aircraft(&self) -> PyAircraft {
-        PyAircraft {
-            inner: self.inner.params().clone(),
-        }
+        PyAircraft::new(self.inner.params().clone())
     }
 
     /// Body force and moment `[fx, fy, fz, l, m, n]` (N, N m).

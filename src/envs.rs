@@ -13,7 +13,6 @@ use numpy::{
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use pyo3::{IntoPyObjectExt, intern};
-use wingslevel::Dynamics;
 use wingslevel::env::{
     EnvConfig, FAILURE_NAMES, Info, NOISE_DIM, OBS_DIM, OBS_NAMES, OPTION_NAMES, Outcome,
     ResetParams, SurveyEnv, TaskOptions, step_many,
@@ -284,7 +283,7 @@ fn build(
     follower: Follower,
     cfg: EnvConfig,
 ) -> BindResult<SurveyEnv> {
-    let dynm = Dynamics::new(aircraft.inner.clone(), dt)?;
+    let dynm = aircraft.model(dt)?;
     let ap = autopilot.build(&dynm, plan.inner.airspeed_mps)?;
     let w = match wind {
         Some(w) => w.inner.clone(),

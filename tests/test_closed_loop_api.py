@@ -66,6 +66,21 @@ def test_batch_equals_single_runs(aerosonde: wl.Aircraft) -> None:
     assert not np.array_equal(batch[0].state, batch[1].state)
 
 
+def test_one_aircraft_object_at_two_steps_flies_each_step() -> None:
+    """Simulators built from one `Aircraft` share its model per step: a batch mixing two
+    steps flies each simulator at its own, equal to one built from a fresh object."""
+    air = wl.Aircraft.preset("aerosonde")
+    plan = wl.plans.circle(turns=None)
+    sims = [wl.Simulator(air, wl.autopilots.aotc(), plan, None, dt) for dt in (0.01, 0.02, 0.01)]
+    batch = wl.run_batch(sims, 2.0, False)
+    assert [len(b.t) for b in batch] == [200, 100, 200]
+    for dt, b in zip((0.01, 0.02), batch, strict=False):
+        fresh = wl.Aircraft.preset("aerosonde")
+        alone = wl.Simulator(fresh, wl.autopilots.aotc(), plan, None, dt).run(2.0, False)
+        np.testing.assert_array_equal(alone.state, b.state)
+    np.testing.assert_array_equal(batch[0].state, batch[2].state)
+
+
 @pytest.mark.parametrize(
     ("duration", "until_plan_end", "every"),
     [(3600.0, True, 25), (2.0, False, 1), (0.05, False, 10)],

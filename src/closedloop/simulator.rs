@@ -9,7 +9,6 @@ use crate::errors::{BindError, BindResult};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use wingslevel::Dynamics;
 use wingslevel::guidance::{Follower, PathManager};
 use wingslevel::sim::{COMMAND_NAMES, History, RunEnd, Simulator};
 use wingslevel::wind::WindModel;
@@ -148,7 +147,7 @@ impl PySimulator {
         sensors: Option<&Bound<'_, PyAny>>,
         actuators: Option<&crate::sensors::PyActuators>,
     ) -> BindResult<Self> {
-        let dynm = Dynamics::new(aircraft.inner.clone(), dt)?;
+        let dynm = aircraft.model(dt)?;
         let ap = autopilot.build(&dynm, plan.inner.airspeed_mps)?;
         let mut f = Follower::default();
         if let Some(v) = chi_inf {

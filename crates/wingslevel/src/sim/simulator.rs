@@ -17,11 +17,15 @@ use crate::sensors::{SensorConfig, SensorSuite};
 use crate::state::{self, Inputs, State};
 use crate::stop::{NEVER, StopFlag};
 use crate::wind::WindModel;
+use std::sync::Arc;
 
 /// A closed-loop simulation of one aircraft.
 #[derive(Debug, Clone)]
 pub struct Simulator {
-    pub(super) dynamics: Dynamics,
+    /// The aircraft model, shared by clones (and by the simulators given one `Arc`): it never
+    /// changes after [`Dynamics::new`], and a batch of simulators sharing one model keeps
+    /// one copy (~0.9 kB) in the cache instead of one each.
+    pub(super) dynamics: Arc<Dynamics>,
     pub(super) autopilot: Autopilot,
     pub(super) manager: PathManager,
     pub(super) follower: Follower,
@@ -44,9 +48,10 @@ pub struct Simulator {
 
 impl Simulator {
     /// A simulator starting on the plan's first segment at trim (straight and level at the
-    /// plan's airspeed, heading along the path).
+    /// plan's airspeed, heading along the path). `dynamics` is a model or a shared one
+    /// (`Arc<Dynamics>`: simulators of one aircraft then hold one model).
     pub fn new(
-        dynamics: Dynamics,
+        dynamics: impl Into<Arc<Dynamics>>,
         autopilot: Autopilot,
         manager: PathManager,
         follower: Follower,
@@ -54,6 +59,7 @@ impl Simulator {
         seed: u64,
     ) -> Result<Self> {
         follower.validate()?;
+        let dynamics = dynamics.into();
         let x0 = start_state_in_wind(&dynamics, &manager, &wind.steady_ned)?;
         let mut s = Simulator {
             dynamics,
