@@ -8,7 +8,7 @@
 //! estimator, autopilot, input override, servos and wind (`Simulator::begin_step`); the
 //! RK4; then errors, estimate and record (`Simulator::end_step`). When two or more
 //! simulators of the group fly the same aircraft with the same step, the Dryden gusts
-//! (`WindModel::sample_lanes`, in the usual case of short normalised steps), the
+//! (`WindModel::sample_lanes_gathered`, in the usual case of short normalised steps), the
 //! followers' course commands and the autopilots' law (`control`, the law's settings and
 //! states held in lanes across the steps, [`HeldLanes`]) and the RK4s (with the rotation,
 //! kinematics and air data of the new states) are made in lanes
@@ -93,6 +93,11 @@ pub fn step_group(
             va[j] = sims[i].steady_airspeed(&r_bi[j]);
         }
     }
+    // Lanes beyond the active ones repeat the first (their results are dropped).
+    let src = |l: usize| if l < n { l } else { 0 };
+    let r: [[F4; 3]; 3] = std::array::from_fn(|i| {
+        std::array::from_fn(|k| F4(std::array::from_fn(|l| r_bi[src(l)][(i, k)])))
+    });
     let dt = sims[active[0]].dynamics.dt();
     let winds = {
         let mut models: [Option<&mut WindModel>; LANES] = Default::default();
@@ -101,25 +106,23 @@ pub fn step_group(
                 models[j] = Some(&mut s.wind);
             }
         }
-        WindModel::sample_lanes(&mut models[..n], &r_bi[..n], &va[..n], dt)
+        WindModel::sample_lanes_gathered(isa::active(), &mut models[..n], &r, &va[..n], dt)
     };
     let mut wind = [Vector3::zeros(); LANES];
     for (j, &i) in active.iter().enumerate() {
         let s = &mut *sims[i];
         wind[j] = match &winds {
-            Some(w) => w[j],
+            Some(w) => Vector3::new(w[0].0[j], w[1].0[j], w[2].0[j]),
             None if s.wind.gusts.is_some() => s.wind.sample(&r_bi[j], va[j], dt),
             None => s.wind.steady_ned,
         };
     }
-    // Lanes beyond the active ones repeat the first (their results are dropped).
-    let src = |l: usize| if l < n { l } else { 0 };
     let x: [F4; 13] =
         std::array::from_fn(|c| F4(std::array::from_fn(|l| sims[active[src(l)]].x[c])));
-    let r: [[F4; 3]; 3] = std::array::from_fn(|i| {
-        std::array::from_fn(|k| F4(std::array::from_fn(|l| r_bi[src(l)][(i, k)])))
-    });
-    let w: V3 = std::array::from_fn(|c| F4(std::array::from_fn(|l| wind[src(l)][c])));
+    let w: V3 = match winds {
+        Some(w) => w,
+        None => std::array::from_fn(|c| F4(std::array::from_fn(|l| wind[src(l)][c]))),
+    };
     // The start-of-step air data: in lanes when the gusts were (every step's wind is new),
     // else each step's own (without gusts, kept from the previous step's end).
     let air_lanes = winds.map(|_| air4_on(isa::active(), &x, &r, &w));

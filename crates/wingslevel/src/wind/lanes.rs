@@ -1,5 +1,5 @@
 //! The Dryden gusts of up to [`LANES`] aircraft stepped together in lanes
-//! ([`WindModel::sample_lanes`]), for the one closed-loop step over a group
+//! ([`WindModel::sample_lanes_gathered`]), for the one closed-loop step over a group
 //! ([`crate::sim::group::step_group`]).
 //!
 //! The lanes run the arithmetic of [`DrydenGusts::step`] and [`WindModel::sample`] (the same
@@ -15,8 +15,11 @@ use super::{
     DrydenGusts, SERIES_SHORT_H, SERIES_SHORT_TERMS, WindModel, cholesky2, gust_of, lateral_update,
     longitudinal_update, normal, second_order_q_terms,
 };
-use crate::lane::isa::{self, Isa};
+#[cfg(test)]
+use crate::lane::isa;
+use crate::lane::isa::Isa;
 use crate::lane::{F4, LANES, Lane, V3, mat_vec};
+#[cfg(test)]
 use nalgebra::{Matrix3, Vector3};
 
 /// The normalised steps `(h_v, h_w)` of one generator at airspeed `va` over `dt` when its
@@ -96,11 +99,9 @@ fn step_lanes_on(isa: Isa, g: &GustLanes) -> GustOut {
 }
 
 impl WindModel {
-    /// [`WindModel::sample`]`(r[j], va[j], dt)` of each `models[j]` (at most [`LANES`],
-    /// every entry `Some`), the gusts of all of them stepped together in lanes; result `j`
-    /// is bit-identical to sampling `models[j]` alone. `None`, with nothing advanced, when
-    /// a model has no gusts or a step is off the lanes' path (module notes): the caller
-    /// then samples each alone.
+    /// [`WindModel::sample_lanes_gathered`] with the rotations given one matrix per model
+    /// and the winds returned one vector per lane (for the tests).
+    #[cfg(test)]
     pub(crate) fn sample_lanes(
         models: &mut [Option<&mut WindModel>],
         r: &[Matrix3<f64>],
@@ -110,8 +111,8 @@ impl WindModel {
         Self::sample_lanes_on(isa::active(), models, r, va, dt)
     }
 
-    /// [`WindModel::sample_lanes`] on the instruction-set level `isa` (a level the
-    /// processor lacks runs on SSE2); the result does not depend on it.
+    /// [`WindModel::sample_lanes`] on the instruction-set level `isa`.
+    #[cfg(test)]
     pub(crate) fn sample_lanes_on(
         isa: Isa,
         models: &mut [Option<&mut WindModel>],
@@ -120,7 +121,33 @@ impl WindModel {
         dt: f64,
     ) -> Option<[Vector3<f64>; LANES]> {
         let n = models.len();
-        assert!(n <= LANES && r.len() == n && va.len() == n);
+        assert!(r.len() == n);
+        let src = |l: usize| if l < n { l } else { 0 };
+        let r: [[F4; 3]; 3] =
+            std::array::from_fn(|i| std::array::from_fn(|k| F4::from_fn(|l| r[src(l)][(i, k)])));
+        let wind = Self::sample_lanes_gathered(isa, models, &r, va, dt)?;
+        Some(std::array::from_fn(|l| {
+            Vector3::new(wind[0].lane(l), wind[1].lane(l), wind[2].lane(l))
+        }))
+    }
+
+    /// [`WindModel::sample`]`(R_j, va[j], dt)` of each `models[j]` (at most [`LANES`],
+    /// every entry `Some`; `R_j` is lane `j` of the rotations body to NED `r`, row-major,
+    /// whose lanes beyond the models repeat the first), the gusts of all of them stepped
+    /// together in lanes, on the instruction-set level `isa` (a level the processor lacks
+    /// runs on SSE2; the result does not depend on it). Lane `j` of the winds (NED)
+    /// returned is bit-identical to sampling `models[j]` alone. `None`, with nothing
+    /// advanced, when a model has no gusts or a step is off the lanes' path (module
+    /// notes): the caller then samples each alone.
+    pub(crate) fn sample_lanes_gathered(
+        isa: Isa,
+        models: &mut [Option<&mut WindModel>],
+        r: &[[F4; 3]; 3],
+        va: &[f64],
+        dt: f64,
+    ) -> Option<V3> {
+        let n = models.len();
+        assert!(n <= LANES && va.len() == n);
         if n == 0 {
             return None;
         }
@@ -163,7 +190,6 @@ impl WindModel {
             hw[l] = hw[0];
         }
         let w_is_v = (0..n).all(|j| hw[j].to_bits() == hv[j].to_bits());
-        let src = |l: usize| if l < n { l } else { 0 };
         let input = GustLanes {
             hv: F4(hv),
             hw: F4(hw),
@@ -173,7 +199,7 @@ impl WindModel {
             x_w: [F4(c[3]), F4(c[4])],
             n: [F4(c[5]), F4(c[6]), F4(c[7]), F4(c[8]), F4(c[9])],
             sigma: [F4(c[10]), F4(c[11]), F4(c[12])],
-            r: std::array::from_fn(|i| std::array::from_fn(|k| F4::from_fn(|l| r[src(l)][(i, k)]))),
+            r: *r,
             steady: steady.map(F4),
         };
         let out = step_lanes_on(isa, &input);
@@ -183,13 +209,7 @@ impl WindModel {
             g.x_v = [out.x_v[0].lane(j), out.x_v[1].lane(j)];
             g.x_w = [out.x_w[0].lane(j), out.x_w[1].lane(j)];
         }
-        Some(std::array::from_fn(|l| {
-            Vector3::new(
-                out.wind[0].lane(l),
-                out.wind[1].lane(l),
-                out.wind[2].lane(l),
-            )
-        }))
+        Some(out.wind)
     }
 }
 
