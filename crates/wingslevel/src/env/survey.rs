@@ -269,14 +269,15 @@ impl SurveyEnv {
             f64::from(cmd.kind == SegmentKind::Fillet),
             f64::from(cmd.kind == SegmentKind::Orbit),
         ];
+        // NaN to 0, else `clamp(low, high)` written as two selects (what `f32::clamp` does
+        // once its `low <= high` check passes, which the constructor ensures): the loop
+        // then runs in vector registers.
         let mut obs = [0.0f32; OBS_DIM];
         for i in 0..OBS_DIM {
             let v = raw[i] as f32;
-            obs[i] = if v.is_nan() {
-                0.0
-            } else {
-                v.clamp(self.low[i], self.high[i])
-            };
+            let v = if v < self.low[i] { self.low[i] } else { v };
+            let v = if v > self.high[i] { self.high[i] } else { v };
+            obs[i] = if v.is_nan() { 0.0 } else { v };
         }
         let c = &self.cfg;
         let failure = if self.diverged || !raw.iter().all(|v| v.is_finite()) {
