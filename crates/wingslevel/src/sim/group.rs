@@ -100,9 +100,22 @@ pub fn step_group(
     });
     let dt = sims[active[0]].dynamics.dt();
     let winds = {
+        // Each active simulator's lane (`lane_of`), for the disjoint borrows of their models.
+        let mut lane_of = [LANES; LANES];
+        let small = sims.len() <= LANES;
+        if small {
+            for (j, &i) in active.iter().enumerate() {
+                lane_of[i] = j;
+            }
+        }
         let mut models: [Option<&mut WindModel>; LANES] = Default::default();
         for (i, s) in sims.iter_mut().enumerate() {
-            if let Some(j) = active.iter().position(|&a| a == i) {
+            let j = if small {
+                Some(lane_of[i]).filter(|&j| j < LANES)
+            } else {
+                active.iter().position(|&a| a == i)
+            };
+            if let Some(j) = j {
                 models[j] = Some(&mut s.wind);
             }
         }
@@ -164,13 +177,20 @@ pub fn step_group(
     };
     let dynamics: &Dynamics = &sims[active[0]].dynamics;
     let x4 = dynamics.step4_from(&x, &r, &air, &u, &w);
-    // The end-of-step rotation, kinematics and air data, in lanes too.
+    // The end-of-step rotation, kinematics and air data, in lanes too; and whether each
+    // new state is finite, checked over the lanes.
     let ends = StepEnd::of4_on(isa::active(), &x4, &w);
+    let mut finite = [true; LANES];
+    for c in &x4 {
+        for (f, v) in finite.iter_mut().zip(c.0) {
+            *f &= v.is_finite();
+        }
+    }
     if active.iter().all(|&i| sims[i].sensing.is_none()) {
         for (j, &i) in active.iter().enumerate() {
             let next = State::from_fn(|c, _| x4[c].0[j]);
             let b = starts[j].as_ref().expect("begun");
-            results[j] = sims[i].end_step_with(b, next, |_| ends[j]);
+            results[j] = sims[i].end_step_with(b, next, finite[j], |_| ends[j]);
         }
         return results;
     }
@@ -180,7 +200,7 @@ pub fn step_group(
     for (j, &i) in active.iter().enumerate() {
         let next = State::from_fn(|c, _| x4[c].0[j]);
         let b = starts[j].as_ref().expect("begun");
-        match sims[i].end_step_begin(b, next, |_| ends[j]) {
+        match sims[i].end_step_begin(b, next, finite[j], |_| ends[j]) {
             Ok(p) => pending[j] = Some(p),
             Err(e) => results[j] = Err(e),
         }

@@ -396,19 +396,22 @@ impl Simulator {
     /// record (kept as [`Simulator::last`]), what the next step reuses.
     #[inline]
     pub(super) fn end_step(&mut self, b: &StepStart, next: State) -> Result<()> {
-        self.end_step_with(b, next, |x| StepEnd::of(x, &b.wind))
+        let finite = next.iter().all(|v| v.is_finite());
+        self.end_step_with(b, next, finite, |x| StepEnd::of(x, &b.wind))
     }
 
     /// [`Simulator::end_step`] with what it forms for the new state given by `ends`
-    /// (called with it once the state is known to be finite).
+    /// (called with it once the state is known to be finite) and whether every component of
+    /// `next` is finite (`finite`: a group finds it in lanes).
     #[inline]
     pub(super) fn end_step_with(
         &mut self,
         b: &StepStart,
         next: State,
+        finite: bool,
         ends: impl FnOnce(&State) -> StepEnd,
     ) -> Result<()> {
-        let e = self.end_state(b, next, ends)?;
+        let e = self.end_state(b, next, finite, ends)?;
         let est = match (&mut self.sensing, &self.cache) {
             (Some(s), Some(c)) => Some(s.after_step(
                 &self.dynamics,
@@ -431,9 +434,10 @@ impl Simulator {
         &mut self,
         b: &StepStart,
         next: State,
+        finite: bool,
         ends: impl FnOnce(&State) -> StepEnd,
     ) -> Result<PendingEnd> {
-        let ended = self.end_state(b, next, ends)?;
+        let ended = self.end_state(b, next, finite, ends)?;
         let readings = match (&mut self.sensing, &self.cache) {
             (Some(s), Some(c)) => Some(s.sample(
                 &self.dynamics,
@@ -461,16 +465,17 @@ impl Simulator {
     }
 
     /// The new state `next` of the step begun as `b`, what the next step reuses (from
-    /// `ends`) and the lateral error; an error if the state is not finite.
+    /// `ends`) and the lateral error; an error if it is not finite (`finite`: every component is).
     #[inline(always)]
     fn end_state(
         &mut self,
         b: &StepStart,
         next: State,
+        finite: bool,
         ends: impl FnOnce(&State) -> StepEnd,
     ) -> Result<Ended> {
         self.t += self.dynamics.dt();
-        if !next.iter().all(|v| v.is_finite()) {
+        if !finite {
             self.cache = None;
             self.guide.clear();
             return Err(Error::Diverged {

@@ -225,6 +225,47 @@ mod single_and_batch {
         }
     }
 
+    /// A group in which one simulator's state stops being finite (checked over the lanes):
+    /// that run ends with the divergence at the step its own run does, and the others fly
+    /// on with the bits of their own runs.
+    #[test]
+    fn a_diverging_lane_ends_alone_as_in_its_own_run() {
+        let make = || -> Vec<Simulator> {
+            (0..4)
+                .map(|i| {
+                    let mut s = sim(0.01, 1.0, true, i as u64);
+                    if i == 2 {
+                        let mut x = *s.state();
+                        x[state::U] = 1e200;
+                        s.reset(2, Some(x)).unwrap();
+                    }
+                    s
+                })
+                .collect()
+        };
+        let single: Vec<_> = make()
+            .into_iter()
+            .map(|mut s| s.run(2.0, false, 1))
+            .collect();
+        let err = |r: &crate::error::Result<(History, RunEnd)>| match r {
+            Err(e) => e.to_string(),
+            Ok(_) => "ok".into(),
+        };
+        assert!(
+            err(&single[2]).contains("non-finite"),
+            "{}",
+            err(&single[2])
+        );
+        let mut sims = make();
+        let batch = run_batch(&mut sims, 2.0, false, 1);
+        assert_eq!(err(&batch[2]), err(&single[2]));
+        for i in [0, 1, 3] {
+            let (hb, _) = batch[i].as_ref().unwrap();
+            let (hs, _) = single[i].as_ref().unwrap();
+            assert_eq!(history_bits(hb), history_bits(hs), "run {i}");
+        }
+    }
+
     /// Lock-step groups with plans ending at different steps (lanes leaving the group one
     /// by one), a group broken up by a simulator with another step, a ragged last group and
     /// an argument error: every result bit-identical to the simulator's own run, on 1 and
