@@ -45,8 +45,8 @@ pub fn same_aircraft(sims: &[&mut Simulator]) -> bool {
     }
 }
 
-/// One closed-loop step of each simulator `sims[i]`, `i` in `active` (at most [`LANES`]
-/// indices, no repeats), `overrides[j]` (if `overrides` is not empty) replacing the inputs
+/// One closed-loop step of each simulator `sims[i]` (at most [`LANES`] simulators), `i` in
+/// `active` (no repeats), `overrides[j]` (if `overrides` is not empty) replacing the inputs
 /// of `sims[active[j]]`. `share_lanes` says that the active simulators fly the same
 /// aircraft with the same step ([`same_aircraft`]). Result `j` is that of
 /// `sims[active[j]]` (its record then in [`Simulator::last`]), bit-identical to the
@@ -57,7 +57,7 @@ pub fn same_aircraft(sims: &[&mut Simulator]) -> bool {
 /// read or changed, and at the end).
 ///
 /// # Panics
-/// If more than [`LANES`] simulators are active, or `overrides` is neither empty nor one
+/// If more than [`LANES`] simulators are given, or `overrides` is neither empty nor one
 /// per active simulator.
 pub fn step_group(
     sims: &mut [&mut Simulator],
@@ -67,7 +67,10 @@ pub fn step_group(
     held: &mut HeldLanes,
 ) -> [Result<()>; LANES] {
     let n = active.len();
-    assert!(n <= LANES, "at most {LANES} simulators in a group");
+    assert!(
+        sims.len() <= LANES && n <= sims.len(),
+        "at most {LANES} simulators in a group"
+    );
     assert!(overrides.is_empty() || overrides.len() == n);
     let mut results: [Result<()>; LANES] = std::array::from_fn(|_| Ok(()));
     let over = |j: usize| overrides.get(j).copied().flatten();
@@ -100,22 +103,14 @@ pub fn step_group(
     });
     let dt = sims[active[0]].dynamics.dt();
     let winds = {
-        // Each active simulator's lane (`lane_of`), for the disjoint borrows of their models.
+        // Each simulator's lane (`LANES`: not active), for disjoint borrows of the models.
         let mut lane_of = [LANES; LANES];
-        let small = sims.len() <= LANES;
-        if small {
-            for (j, &i) in active.iter().enumerate() {
-                lane_of[i] = j;
-            }
+        for (j, &i) in active.iter().enumerate() {
+            lane_of[i] = j;
         }
         let mut models: [Option<&mut WindModel>; LANES] = Default::default();
-        for (i, s) in sims.iter_mut().enumerate() {
-            let j = if small {
-                Some(lane_of[i]).filter(|&j| j < LANES)
-            } else {
-                active.iter().position(|&a| a == i)
-            };
-            if let Some(j) = j {
+        for (s, &j) in sims.iter_mut().zip(&lane_of) {
+            if j < LANES {
                 models[j] = Some(&mut s.wind);
             }
         }
