@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any, Final
 
 import numpy as np
 
+from wingslevel import _core
 from wingslevel.conventions import DEFAULT_CONVENTION, Convention, check_convention, label
 
 if TYPE_CHECKING:
@@ -261,8 +262,6 @@ def _image_error_where_defined(r: FlightResult, agl_m: float, convention: Conven
     ok = np.isfinite(phi) & (np.abs(phi) < np.pi / 2)
     if ok.all():
         return r.image_error(agl_m, convention)
-    from wingslevel import _core
-
     check_convention(convention)
     out = np.full(len(phi), np.nan)
     if ok.any():
