@@ -69,3 +69,49 @@ fn closed_loop_fingerprint_is_unchanged() {
         total.finish()
     );
 }
+
+/// The closed loop gives the same bits on every instruction-set level this processor has
+/// (forced in turn), flown alone and in lock-step groups: the fingerprint's flights, two
+/// of them also on the `vn200` sensors and the estimator, 30 s each, every 7th step
+/// recorded. (Its own test binary, as every test of this file: forcing the level is
+/// process-wide, and the other test here holds whatever level it finds to the same bits.)
+#[test]
+fn closed_loop_flights_are_bit_identical_on_every_isa_level() {
+    use wingslevel::lane::isa::{self, Isa};
+    use wingslevel::sensors::SensorSuite;
+    use wingslevel::sim::{Simulator, run_batch};
+    let fleet = || {
+        let mut sims: Vec<Simulator> = cases().into_iter().map(|(_, s, _)| s).collect();
+        let suite = SensorSuite::preset("vn200").unwrap();
+        for s in &mut sims[1..3] {
+            s.set_sensors(suite).unwrap();
+        }
+        sims
+    };
+    let mut reference: Option<(&str, u64)> = None;
+    for level in Isa::available() {
+        isa::set_isa(Some(level)).unwrap();
+        let mut alone = Fnv1a64::new();
+        for mut s in fleet() {
+            s.reset(5, None).unwrap();
+            let (h, _) = s.run(30.0, false, 7).unwrap();
+            hash_history(&h, &mut alone);
+        }
+        let mut sims = fleet();
+        for s in &mut sims {
+            s.reset(5, None).unwrap();
+        }
+        let mut grouped = Fnv1a64::new();
+        for r in run_batch(&mut sims, 30.0, false, 7) {
+            hash_history(&r.unwrap().0, &mut grouped);
+        }
+        let name = level.name();
+        assert_eq!(grouped.finish(), alone.finish(), "{name}: groups vs alone");
+        match reference {
+            None => reference = Some((name, alone.finish())),
+            Some((first, bits)) => assert_eq!(alone.finish(), bits, "{name} vs {first}"),
+        }
+    }
+    isa::set_isa(None).unwrap();
+    assert!(reference.is_some());
+}

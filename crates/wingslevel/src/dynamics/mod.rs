@@ -212,9 +212,32 @@ impl Dynamics {
 
     /// One classical RK4 step of `dt` (forces re-evaluated at every stage, inputs and wind
     /// held over the step), then the quaternion renormalised.
+    ///
+    /// Run on the level of [`crate::lane::isa::active`], as [`Dynamics::step_from`]: the
+    /// result does not depend on it.
     #[inline]
     pub fn step(&self, x: &State, u: &Inputs, wind_ned: &Vector3<f64>) -> State {
-        State::from(self.step_lanes(&lanes_of(x), &u.to_array(), &vec3(wind_ned)))
+        self.step_on(crate::lane::isa::active(), x, u, wind_ned)
+    }
+
+    /// [`Dynamics::step`] compiled for `isa` when the processor has it, else for the SSE2
+    /// baseline.
+    pub(crate) fn step_on(
+        &self,
+        isa: crate::lane::isa::Isa,
+        x: &State,
+        u: &Inputs,
+        wind_ned: &Vector3<f64>,
+    ) -> State {
+        let x = &lanes_of(x);
+        let u = &u.to_array();
+        let w = &vec3(wind_ned);
+        State::from(crate::lane::isa::on_level!(isa, |
+            d: &Dynamics = self,
+            x: &[f64; 13] = x,
+            u: &[f64; 4] = u,
+            w: &Vec3<f64> = w,
+        | -> [f64; 13] { d.step_lanes(x, u, w) }))
     }
 
     /// [`Dynamics::step`] with `r_bi`, the rotation body to NED of `x`
@@ -222,6 +245,12 @@ impl Dynamics {
     /// ([`Dynamics::air_data`]), already formed (the closed loop has them). They are used
     /// for the first RK4 stage; given exactly those values the result is bit-identical to
     /// [`Dynamics::step`].
+    ///
+    /// Compiled for AVX2 as well as for the SSE2 baseline, and run on the level the batched
+    /// steppers use ([`crate::lane::isa::active`]). The scalar operations are the same IEEE
+    /// operations in the same order on both (no FMA), so the result is the same; the AVX2
+    /// copy takes fewer instructions (three-operand forms, fewer register copies: a
+    /// recorded closed-loop step of one aircraft, 5,130 -> 4,399 instructions).
     #[inline]
     pub fn step_from(
         &self,
@@ -231,13 +260,33 @@ impl Dynamics {
         u: &Inputs,
         wind_ned: &Vector3<f64>,
     ) -> State {
-        State::from(self.step_lanes_from(
-            &lanes_of(x),
-            &rigid_body::rows(r_bi),
-            &AirLanes::from(air),
-            &u.to_array(),
-            &vec3(wind_ned),
-        ))
+        self.step_from_on(crate::lane::isa::active(), x, r_bi, air, u, wind_ned)
+    }
+
+    /// [`Dynamics::step_from`] compiled for `isa` when the processor has it, else for the
+    /// SSE2 baseline.
+    pub(crate) fn step_from_on(
+        &self,
+        isa: crate::lane::isa::Isa,
+        x: &State,
+        r_bi: &Matrix3<f64>,
+        air: &AirData,
+        u: &Inputs,
+        wind_ned: &Vector3<f64>,
+    ) -> State {
+        let x = &lanes_of(x);
+        let r = &rigid_body::rows(r_bi);
+        let air = &AirLanes::from(air);
+        let u = &u.to_array();
+        let w = &vec3(wind_ned);
+        State::from(crate::lane::isa::on_level!(isa, |
+            d: &Dynamics = self,
+            x: &[f64; 13] = x,
+            r: &[[f64; 3]; 3] = r,
+            air: &AirLanes<f64> = air,
+            u: &[f64; 4] = u,
+            w: &Vec3<f64> = w,
+        | -> [f64; 13] { d.step_lanes_from(x, r, air, u, w) }))
     }
 
     /// [`Dynamics::step`] of one aircraft (`L = f64`) or several in lock step (`L` =
@@ -520,17 +569,27 @@ mod tests {
         };
         let levels = Isa::available();
         assert!(levels.contains(&Isa::Sse2));
+        // The scalar step on the SSE2 baseline is the reference; the four-lane step and the
+        // scalar step on every level must give its bits.
         for level in levels {
             let got = d.step4_from_on(level, &x4, &r4, &air4, &u4, &w4);
             for l in 0..LANES {
-                let want = d.step_from(&xs[l], &rs[l], &airs[l], &us[l], &ws[l]);
+                let want = d.step_from_on(Isa::Sse2, &xs[l], &rs[l], &airs[l], &us[l], &ws[l]);
+                let scalar = d.step_from_on(level, &xs[l], &rs[l], &airs[l], &us[l], &ws[l]);
+                let plain = d.step_on(level, &xs[l], &us[l], &ws[l]);
                 for c in 0..13 {
-                    assert_eq!(
-                        got[c].0[l].to_bits(),
-                        want[c].to_bits(),
-                        "{}, lane {l}, entry {c}",
-                        level.name()
-                    );
+                    for (what, v) in [
+                        ("lanes", got[c].0[l]),
+                        ("scalar", scalar[c]),
+                        ("step", plain[c]),
+                    ] {
+                        assert_eq!(
+                            v.to_bits(),
+                            want[c].to_bits(),
+                            "{what} on {}, lane {l}, entry {c}",
+                            level.name()
+                        );
+                    }
                 }
             }
         }
@@ -663,7 +722,7 @@ mod tests {
                     let air = d.air_data(&xs[l], &ws[l]);
                     slow += usize::from(air.va < aero::VA_MIN);
                     stalled += usize::from(air.alpha.abs() > 2.0);
-                    let want = d.step(&xs[l], &us[l], &ws[l]);
+                    let want = d.step_on(Isa::Sse2, &xs[l], &us[l], &ws[l]);
                     for c in 0..13 {
                         assert_eq!(
                             got[c].0[l].to_bits(),
@@ -672,6 +731,19 @@ mod tests {
                             got[c].0[l],
                             want[c]
                         );
+                    }
+                    // The scalar step compiled for each level (stall, reversed flow and
+                    // small-airspeed branches included).
+                    for level in Isa::available() {
+                        let on = d.step_on(level, &xs[l], &us[l], &ws[l]);
+                        for c in 0..13 {
+                            assert_eq!(
+                                on[c].to_bits(),
+                                want[c].to_bits(),
+                                "case {case}, {}, lane {l}, entry {c}",
+                                level.name()
+                            );
+                        }
                     }
                 }
             }

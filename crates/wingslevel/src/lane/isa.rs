@@ -1,9 +1,11 @@
 //! Run-time choice of the instruction set for the batched steppers, in the portable build.
 //!
-//! The batched entry points ([`crate::batch`]) and the four-lane RK4 of every
-//! closed-loop group (`Dynamics::step4_from`, used by [`crate::sim::group`]) are compiled
-//! once per [`Isa`] with `#[target_feature]` over the same generic code
-//! ([`crate::lane`]); [`Isa::preferred`] is used unless another level is forced:
+//! The batched entry points ([`crate::batch`]), the four-lane RK4 of every
+//! closed-loop group (`Dynamics::step4_from`, used by [`crate::sim::group`]) and the RK4
+//! of one aircraft ([`crate::Dynamics::step`], [`crate::Dynamics::step_from`]: single
+//! flights and open-loop steps) are compiled once per [`Isa`] with `#[target_feature]`
+//! over the same generic code ([`crate::lane`]); [`Isa::preferred`] is used unless another
+//! level is forced:
 //!
 //! - [`Isa::Sse2`]: the x86-64 baseline (and the only level elsewhere), [`F4`] lanes in two
 //!   128-bit registers;

@@ -5,8 +5,8 @@ use super::filter_lanes::FilterLanes;
 use super::simulator::Simulator;
 
 /// What a group's steps ([`super::group::step_group`]) hold in lanes from one step to the
-/// next, for steps with the same simulators: the autopilots' laws ([`LawLanes`]) and the
-/// error-state filters' covariances ([`FilterLanes`]). While held, those parts of the
+/// next, for steps with the same simulators: the autopilots' laws (`LawLanes`) and the
+/// error-state filters' covariances (`FilterLanes`). While held, those parts of the
 /// simulators are stale: [`HeldLanes::release`] writes them back, and must be called
 /// before anything reads or changes the simulators' autopilots or filters, and at the end.
 /// Holds nothing by default.
