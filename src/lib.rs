@@ -6,6 +6,7 @@ mod analysis;
 mod closedloop;
 mod convert;
 mod detach;
+mod dispatch;
 mod dynamics;
 mod envs;
 mod errors;
@@ -51,5 +52,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<envs::PySurveyEnvBatch>()?;
     m.add_function(wrap_pyfunction!(closedloop::plan_legs, m)?)?;
     image_stats::register(m)?;
+    dispatch::register(m)?;
     Ok(())
 }

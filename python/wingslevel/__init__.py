@@ -11,7 +11,7 @@ Units, keyword names, sign conventions and segment kinds are stated once in
 
 from __future__ import annotations
 
-from wingslevel import autopilots, conventions, design, envs, plans, profiles
+from wingslevel import autopilots, conventions, design, dispatch, envs, plans, profiles
 from wingslevel._core import (
     Actuators,
     Aircraft,
@@ -31,6 +31,7 @@ from wingslevel._core import (
 )
 from wingslevel.autopilot_params import export_params
 from wingslevel.calibration import calibrate
+from wingslevel.dispatch import isa, isa_levels, set_isa
 from wingslevel.errors import (
     ArgumentError,
     ConcurrentUseError,
@@ -80,8 +81,11 @@ __all__ = [
     "calibrate",
     "conventions",
     "design",
+    "dispatch",
     "envs",
     "export_params",
+    "isa",
+    "isa_levels",
     "linear_model",
     "missions",
     "plans",
@@ -90,6 +94,7 @@ __all__ = [
     "roll_gains",
     "run_batch",
     "serve",
+    "set_isa",
     "sweep",
     "sweeps",
     "synthesize",

@@ -27,6 +27,8 @@ __all__ = [
     "flight_table_tag",
     "footprint",
     "image_error",
+    "isa_active",
+    "isa_levels",
     "linear_model",
     "moment_compensation",
     "motor_power",
@@ -40,6 +42,7 @@ __all__ = [
     "roll_gains",
     "run_batch",
     "run_batch_stacked",
+    "set_isa",
     "survey_spec",
     "synthesize",
     "trim",
@@ -498,3 +501,7 @@ class SurveyEnvBatch:
     def num_envs(self) -> int: ...
     @property
     def states(self) -> _F: ...
+
+def isa_active() -> str: ...
+def isa_levels() -> list[str]: ...
+def set_isa(isa: str | None) -> None: ...

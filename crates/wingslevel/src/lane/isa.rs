@@ -104,6 +104,25 @@ impl Isa {
             .into_iter()
             .find(|i| i.name() == s.trim().to_ascii_lowercase())
     }
+
+    /// The level named `name` (as [`Isa::name`], any case; `argument` names it in the
+    /// error), whether or not this processor has it; an error listing the names otherwise.
+    pub fn parse(argument: &str, name: &str) -> Result<Isa> {
+        Isa::from_name(name).ok_or_else(|| {
+            Error::argument(
+                argument,
+                format!("{name:?}"),
+                &format!(
+                    "one of {}",
+                    Isa::ALL
+                        .iter()
+                        .map(|i| format!("{:?}", i.name()))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        })
+    }
 }
 
 /// 0: not chosen by [`set_isa`]; else 1 + the index in [`Isa::ALL`].
@@ -194,6 +213,19 @@ pub(crate) use on_level;
 #[cfg(test)]
 mod tests {
     use super::Isa;
+
+    #[test]
+    fn levels_are_parsed_by_name_in_any_case_and_unknown_names_are_refused() {
+        for i in Isa::ALL {
+            assert_eq!(Isa::parse("isa", i.name()).unwrap(), i);
+            assert_eq!(Isa::parse("isa", &i.name().to_uppercase()).unwrap(), i);
+        }
+        let e = Isa::parse("level", "neon").unwrap_err().to_string();
+        assert!(
+            e.contains("level") && e.contains("neon") && e.contains("\"avx2\""),
+            "{e}"
+        );
+    }
 
     #[test]
     fn the_preferred_level_is_avx2_where_available_and_never_avx512() {
