@@ -23,7 +23,8 @@
 //! `WINGSLEVEL_ISA` = `sse2` | `avx2` | `avx512` | `auto`, read once at the first batched
 //! call (an unknown value, or a level the processor lacks, means `auto`, i.e.
 //! [`Isa::preferred`]), or by
-//! [`set_isa`], which refuses a level the processor lacks.
+//! [`set_isa`], which refuses a level the processor lacks (from Python:
+//! `wingslevel.set_isa`, with `wingslevel.isa()` and `wingslevel.isa_levels()`).
 
 use crate::error::{Error, Result};
 use std::sync::OnceLock;
