@@ -220,8 +220,9 @@ impl Dynamics {
         self.step_on(crate::lane::isa::active(), x, u, wind_ned)
     }
 
-    /// [`Dynamics::step`] compiled for `isa` when the processor has it, else for the SSE2
-    /// baseline.
+    /// [`Dynamics::step`] on `isa` when the processor has it, else on the SSE2 baseline:
+    /// the rotation and air data of `x` formed first (as [`Dynamics::step_lanes`] forms
+    /// them), then [`Dynamics::step_from_on`].
     pub(crate) fn step_on(
         &self,
         isa: crate::lane::isa::Isa,
@@ -229,15 +230,11 @@ impl Dynamics {
         u: &Inputs,
         wind_ned: &Vector3<f64>,
     ) -> State {
-        let x = &lanes_of(x);
-        let u = &u.to_array();
-        let w = &vec3(wind_ned);
-        State::from(crate::lane::isa::on_level!(isa, |
-            d: &Dynamics = self,
-            x: &[f64; 13] = x,
-            u: &[f64; 4] = u,
-            w: &Vec3<f64> = w,
-        | -> [f64; 13] { d.step_lanes(x, u, w) }))
+        // What `step_lanes` forms first, formed here (outside the level's copy).
+        let xl = lanes_of(x);
+        let r = rotation_lanes(&xl);
+        let air: AirData = air_lanes(&xl, &r, &vec3(wind_ned)).into();
+        self.step_from_on(isa, x, &Matrix3::from_fn(|i, j| r[i][j]), &air, u, wind_ned)
     }
 
     /// [`Dynamics::step`] with `r_bi`, the rotation body to NED of `x`
@@ -250,7 +247,7 @@ impl Dynamics {
     /// steppers use ([`crate::lane::isa::active`]). The scalar operations are the same IEEE
     /// operations in the same order on both (no FMA), so the result is the same; the AVX2
     /// copy takes fewer instructions (three-operand forms, fewer register copies: a
-    /// recorded closed-loop step of one aircraft, 5,130 -> 4,399 instructions).
+    /// recorded closed-loop step of one aircraft, 5,130 -> 4,396 instructions).
     #[inline]
     pub fn step_from(
         &self,
