@@ -89,8 +89,8 @@ def set_isa(isa: str | None) -> None:
     """Force the level for the whole process, or release it.
 
     Results do not depend on the level (see the module notes), only the speed does. The
-    setting is process-wide and applies to every later step, including those already
-    built simulators and environments make.
+    setting is process-wide and applies from the next step on, also to simulators and
+    environments built before it.
 
     Parameters
     ----------
