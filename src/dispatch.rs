@@ -30,10 +30,17 @@ pub fn set_isa(isa: Option<&str>) -> PyResult<()> {
     Ok(())
 }
 
+/// Why `WINGSLEVEL_ISA` is not honoured, or `None` (the warning `wingslevel` gives at import).
+#[pyfunction]
+pub fn isa_env_problem() -> Option<String> {
+    isa::env_problem()
+}
+
 /// Add the functions to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(isa_active, m)?)?;
     m.add_function(wrap_pyfunction!(isa_levels, m)?)?;
     m.add_function(wrap_pyfunction!(set_isa, m)?)?;
+    m.add_function(wrap_pyfunction!(isa_env_problem, m)?)?;
     Ok(())
 }

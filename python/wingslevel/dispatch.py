@@ -26,7 +26,6 @@ True
 
 from __future__ import annotations
 
-import os
 import warnings
 
 from wingslevel import _core
@@ -34,29 +33,13 @@ from wingslevel.errors import WingslevelTypeError, WingslevelWarning
 
 __all__ = ["isa", "isa_levels", "set_isa"]
 
-_NAMES = ("sse2", "avx2", "avx512")
-
 
 def _check_environment() -> None:
     """Warn once, at import, when ``WINGSLEVEL_ISA`` asks for what the core cannot honour
     (the core then uses the preferred level without a word)."""
-    raw = os.environ.get("WINGSLEVEL_ISA")
-    if raw is None:
-        return
-    name = raw.strip().lower()
-    if name == "auto":
-        return
-    if name not in _NAMES:
-        why = f"is not one of {', '.join(_NAMES)} or auto"
-    elif name not in _core.isa_levels():
-        why = f"is a level this processor lacks (it has {', '.join(_core.isa_levels())})"
-    else:
-        return
-    warnings.warn(
-        f"WINGSLEVEL_ISA={raw!r} {why}; the preferred level ({_core.isa_active()}) is used",
-        WingslevelWarning,
-        stacklevel=2,
-    )
+    problem = _core.isa_env_problem()
+    if problem is not None:
+        warnings.warn(problem, WingslevelWarning, stacklevel=2)
 
 
 _check_environment()

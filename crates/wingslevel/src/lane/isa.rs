@@ -141,6 +141,37 @@ fn from_env() -> Isa {
     })
 }
 
+/// Why `WINGSLEVEL_ISA` is not honoured, if it is set to something other than `auto` that
+/// names no level, or a level this processor lacks (the preferred level is then used, as
+/// [`active`] does); `None` when it is unset, `auto` or honoured.
+pub fn env_problem() -> Option<String> {
+    let raw = std::env::var("WINGSLEVEL_ISA").ok()?;
+    if raw.trim().eq_ignore_ascii_case("auto") {
+        return None;
+    }
+    let names = |levels: &[Isa]| {
+        levels
+            .iter()
+            .map(|i| i.name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let why = match Isa::from_name(&raw) {
+        None => format!("is not one of {} or auto", names(&Isa::ALL)),
+        Some(i) if !i.is_available() => {
+            format!(
+                "is a level this processor lacks (it has {})",
+                names(&Isa::available())
+            )
+        }
+        Some(_) => return None,
+    };
+    Some(format!(
+        "WINGSLEVEL_ISA='{raw}' {why}; the preferred level ({}) is used",
+        Isa::preferred().name()
+    ))
+}
+
 /// The level the batched steppers use now: the one given to [`set_isa`], else the one of
 /// `WINGSLEVEL_ISA`, else [`Isa::preferred`].
 pub fn active() -> Isa {
