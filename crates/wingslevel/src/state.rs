@@ -231,8 +231,47 @@ pub fn state_from_euler(
     x
 }
 
+/// Whether [`validate_state`] accepts the state `x` (13 values in the [`State`] layout):
+/// every entry finite ([`all_finite`]) and the quaternion's squared norm at least 1e-12
+/// ([`quat_norm_ok`]). The test alone, without forming an error, for batches
+/// ([`crate::batch::step_many_flat_checked`]).
+#[inline]
+pub fn state_ok(x: &[f64; 13]) -> bool {
+    all_finite(x) && quat_norm_ok(x)
+}
+
+/// Whether the quaternion of the finite state `x` has a squared norm of at least 1e-12
+/// (the part of [`state_ok`] besides finiteness; a NaN is refused).
+#[inline]
+pub fn quat_norm_ok(x: &[f64; 13]) -> bool {
+    let n2 = x[E0] * x[E0] + x[E1] * x[E1] + x[E2] * x[E2] + x[E3] * x[E3];
+    n2 >= 1e-12
+}
+
+/// Whether every value of `v` is finite: one pass without branches, in vector registers.
+/// `v * 0` is (signed) zero for a finite value and NaN for an infinite or NaN one, and a
+/// NaN stays in a sum, so eight running sums of those products are all zero exactly when
+/// every value is finite.
+#[inline]
+pub fn all_finite(v: &[f64]) -> bool {
+    let mut acc = [0.0f64; 8];
+    let mut blocks = v.chunks_exact(8);
+    for b in &mut blocks {
+        for i in 0..8 {
+            acc[i] += b[i] * 0.0;
+        }
+    }
+    for (a, x) in acc.iter_mut().zip(blocks.remainder()) {
+        *a += x * 0.0;
+    }
+    acc.iter().fold(0.0, |s, a| s + a) == 0.0
+}
+
 /// Refuse a state that cannot be flown: non-finite entries or a (near) zero quaternion.
 pub fn validate_state(x: &State) -> Result<()> {
+    if state_ok(&x.data.0[0]) {
+        return Ok(());
+    }
     for (i, v) in x.iter().enumerate() {
         if !v.is_finite() {
             return Err(Error::State {
@@ -270,6 +309,35 @@ pub fn wrap_pi<L: Lane>(a: L) -> L {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn all_finite_is_every_value_finite() {
+        // Every length up to past two blocks of eight, the odd value at every place,
+        // among finite values of every size (the largest, the smallest subnormal, -0).
+        let finite = [
+            1.0,
+            -0.0,
+            f64::MAX,
+            -f64::MAX,
+            5e-324,
+            -3.5,
+            1e300,
+            0.0,
+            7.0,
+        ];
+        for n in 0..20 {
+            let v: Vec<f64> = (0..n).map(|i| finite[i % finite.len()]).collect();
+            assert!(all_finite(&v), "n = {n}");
+            assert_eq!(all_finite(&v), v.iter().all(|x| x.is_finite()));
+            for i in 0..n {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -f64::NAN] {
+                    let mut w = v.clone();
+                    w[i] = bad;
+                    assert!(!all_finite(&w), "n = {n}, value {bad} at {i}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn euler_quaternion_round_trip() {

@@ -377,6 +377,9 @@ impl Dynamics {
 
     /// The checks of [`Dynamics::step_checked`] on the state `next` stepped from `x`.
     pub fn check_next(&self, x: &State, next: &State) -> Result<()> {
+        if state::state_ok(&next.data.0[0]) {
+            return Ok(());
+        }
         if !next.iter().all(|v| v.is_finite()) {
             return Err(Error::Diverged {
                 time_s: self.dt,
@@ -399,9 +402,32 @@ impl Dynamics {
         Ok(())
     }
 
+    /// Whether [`Dynamics::check_inputs`] accepts the inputs `u` (`delta_e, delta_a,
+    /// delta_r, delta_t`): all finite and [`Dynamics::inputs_in_limits`]. The test alone,
+    /// without forming an error, for batches.
+    #[inline]
+    pub fn inputs_ok(&self, u: &[f64; 4]) -> bool {
+        state::all_finite(u) && self.inputs_in_limits(u)
+    }
+
+    /// Whether the finite inputs `u` have the throttle in [0, 1] and every surface within
+    /// the aircraft's limits (the part of [`Dynamics::inputs_ok`] besides finiteness; a NaN
+    /// is refused).
+    #[inline]
+    pub fn inputs_in_limits(&self, u: &[f64; 4]) -> bool {
+        let l = &self.params.limits;
+        (0.0..=1.0).contains(&u[3])
+            & (u[0].abs() <= l.delta_e_max)
+            & (u[1].abs() <= l.delta_a_max)
+            & (u[2].abs() <= l.delta_r_max)
+    }
+
     /// Inputs finite, throttle in [0, 1] and every surface within the aircraft's limits
     /// (`limits.delta_e_max` etc., symmetric), the error naming the input and its limit.
     pub fn check_inputs(&self, u: &Inputs) -> Result<()> {
+        if self.inputs_ok(&u.to_array()) {
+            return Ok(());
+        }
         u.validate()?;
         let l = &self.params.limits;
         for (name, key, v, max) in [

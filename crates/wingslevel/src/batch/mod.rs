@@ -8,6 +8,10 @@
 //! thread (scheduling would cost more than it saves); larger ones are split into chunks of
 //! [`CHUNK`] rows run on the current rayon pool (use `ThreadPool::install` to choose it).
 
+mod checked;
+
+pub use checked::{RowCheck, RowError, step_many_flat_checked, step_many_flat_checked_on};
+
 use crate::dynamics::Dynamics;
 use crate::lane::isa::{self, Isa};
 use crate::lane::{F4, F8, Lane};
