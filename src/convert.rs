@@ -4,6 +4,7 @@ use crate::errors::ParameterError;
 use nalgebra::Vector3;
 use numpy::{AllowTypeChange, PyArray1, PyArrayLike1, PyArrayLike2};
 use pyo3::prelude::*;
+use std::borrow::Cow;
 use wingslevel::state::{self, Inputs, State};
 
 /// A non-finite value in the argument `name`: a `StateError` for states (a state that
@@ -64,12 +65,22 @@ pub fn wind_arg(a: Option<&PyArrayLike1<'_, f64, AllowTypeChange>>) -> PyResult<
     }
 }
 
-/// A 2-D array of shape (n, cols) copied into a row-major Vec, checked finite.
+/// A 2-D array of shape (n, cols) as a row-major Vec, checked finite.
 pub fn matrix_rows(
     name: &str,
     a: &PyArrayLike2<'_, f64, AllowTypeChange>,
     cols: usize,
 ) -> PyResult<(usize, Vec<f64>)> {
+    matrix_slice(name, a, cols).map(|(n, rows)| (n, rows.into_owned()))
+}
+
+/// A 2-D array of shape (n, cols) as row-major values, checked finite: the array's own
+/// memory when it is C-contiguous, else a copy.
+pub fn matrix_slice<'a>(
+    name: &str,
+    a: &'a PyArrayLike2<'_, f64, AllowTypeChange>,
+    cols: usize,
+) -> PyResult<(usize, Cow<'a, [f64]>)> {
     let view = a.as_array();
     let (n, c) = view.dim();
     if c != cols {
@@ -77,11 +88,11 @@ pub fn matrix_rows(
             "`{name}` must have shape (N, {cols}), got ({n}, {c})"
         )));
     }
-    let data: Vec<f64> = match view.as_slice() {
-        Some(s) => s.to_vec(),
-        None => view.iter().copied().collect(),
+    let data: Cow<'a, [f64]> = match view.to_slice() {
+        Some(s) => Cow::Borrowed(s),
+        None => Cow::Owned(view.iter().copied().collect()),
     };
-    if let Some(i) = data.iter().position(|v| !v.is_finite()) {
+    if let Some(i) = first_non_finite(&data) {
         return Err(bad_value(
             name,
             format!(
@@ -93,6 +104,16 @@ pub fn matrix_rows(
         ));
     }
     Ok((n, data))
+}
+
+/// The index of the first value of `v` that is not finite (one branch-free pass,
+/// [`state::all_finite`], in the usual case that all are; the search only then).
+pub fn first_non_finite(v: &[f64]) -> Option<usize> {
+    if state::all_finite(v) {
+        None
+    } else {
+        v.iter().position(|x| !x.is_finite())
+    }
 }
 
 /// A new 1-D numpy array from a slice.

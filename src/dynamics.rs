@@ -1,16 +1,18 @@
 //! `wingslevel.Dynamics`: the open-loop 6-DOF model, single and batched steps.
 
 use crate::aircraft::PyAircraft;
-use crate::convert::{matrix_rows, state_arg, step_args, to_py1, wind_arg};
+use crate::convert::{
+    first_non_finite, matrix_rows, matrix_slice, state_arg, step_args, to_py1, wind_arg,
+};
 use crate::errors::BindError;
 use crate::errors::BindResult;
 use crate::errors::ParameterError;
-use nalgebra::Vector3;
 use numpy::{
     AllowTypeChange, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods, PyReadwriteArray2,
 };
 use pyo3::prelude::*;
-use wingslevel::{Dynamics, Error, Inputs, State};
+use wingslevel::batch::RowCheck;
+use wingslevel::{Dynamics, Error};
 
 /// The 6-DOF aircraft model with a fixed RK4 step `dt` in [1e-5, 1] s.
 ///
@@ -38,10 +40,24 @@ pub struct PyDynamics {
     pub inner: Dynamics,
 }
 
-/// Rows of `(N, 13)` states stepped with the core's batched stepper (rayon over chunks of
-/// [`wingslevel::batch::CHUNK`] rows; bit-identical to stepping row by row).
-fn step_rows(d: &Dynamics, states: &mut [f64], inputs: &[f64], wind: Option<&[f64]>) {
-    wingslevel::batch::step_many_flat(d, states, inputs, wind);
+/// Step the rows of `(N, 13)` states with the core's checked batch stepper (rayon over
+/// chunks of [`wingslevel::batch::CHUNK`] rows, every row checked as `step` checks one;
+/// bit-identical to stepping row by row; a refused batch leaves `states` as it was), the
+/// interpreter released.
+fn step_rows(
+    py: Python<'_>,
+    d: &Dynamics,
+    states: &mut [f64],
+    inputs: &[f64],
+    wind: Option<&[f64]>,
+) -> PyResult<()> {
+    py.detach(|| wingslevel::batch::step_many_flat_checked(d, states, inputs, wind))
+        .map_err(|r| match r.check {
+            RowCheck::Wind => {
+                ParameterError::new_err(format!("`wind_ned`[{}]: {}", r.row, r.error))
+            }
+            _ => row_err(r.row, r.error),
+        })
 }
 
 /// A 2-D float array argument, the error naming it (pyo3 says "dimensionality mismatch").
@@ -84,38 +100,6 @@ fn row_err(i: usize, e: Error) -> PyErr {
         other => other,
     };
     BindError(e).into()
-}
-
-/// What `step` checks before a step, row by row (states, inputs within the limits, wind).
-fn check_rows(d: &Dynamics, states: &[f64], inputs: &[f64], wind: Option<&[f64]>) -> PyResult<()> {
-    for (i, x) in states.chunks_exact(13).enumerate() {
-        wingslevel::state::validate_state(&State::from_column_slice(x))
-            .map_err(|e| row_err(i, e))?;
-    }
-    for (i, u) in inputs.chunks_exact(4).enumerate() {
-        d.check_inputs(&Inputs::from_array([u[0], u[1], u[2], u[3]]))
-            .map_err(|e| row_err(i, e))?;
-    }
-    if let Some(w) = wind {
-        for (i, w) in w.chunks_exact(3).enumerate() {
-            wingslevel::dynamics::check_wind(&Vector3::new(w[0], w[1], w[2]))
-                .map_err(|e| ParameterError::new_err(format!("`wind_ned`[{i}]: {e}")))?;
-        }
-    }
-    Ok(())
-}
-
-/// What `step` checks after a step, row by row (`before` the states stepped).
-fn check_next_rows(d: &Dynamics, before: &[f64], after: &[f64]) -> PyResult<()> {
-    for (i, (x, n)) in before
-        .chunks_exact(13)
-        .zip(after.chunks_exact(13))
-        .enumerate()
-    {
-        d.check_next(&State::from_column_slice(x), &State::from_column_slice(n))
-            .map_err(|e| row_err(i, e))?;
-    }
-    Ok(())
 }
 
 /// An output of `derivatives`, `forces_moments` or `air_data` checked finite as `step`
@@ -234,10 +218,10 @@ impl PyDynamics {
     ) -> PyResult<Bound<'py, PyAny>> {
         let inputs = array2("inputs", &inputs, 4)?;
         let wind_ned = wind_ned.map(|w| array2("wind_ned", &w, 3)).transpose()?;
-        let (nu, u) = matrix_rows("inputs", &inputs, 4)?;
+        let (nu, u) = matrix_slice("inputs", &inputs, 4)?;
         let wind = match &wind_ned {
             Some(w) => {
-                let (nw, w) = matrix_rows("wind_ned", w, 3)?;
+                let (nw, w) = matrix_slice("wind_ned", w, 3)?;
                 if nw != nu {
                     return Err(ParameterError::new_err(format!(
                         "`wind_ned` has {nw} rows but `inputs` has {nu}"
@@ -265,23 +249,14 @@ impl PyDynamics {
             let slice = rw.as_slice_mut().map_err(|_| {
                 ParameterError::new_err("`states` must be C-contiguous for inplace=True")
             })?;
-            if let Some(i) = slice.iter().position(|v| !v.is_finite()) {
+            if let Some(i) = first_non_finite(slice) {
                 return Err(crate::errors::StateError::new_err(format!(
                     "`states`[{}, {}] must be finite",
                     i / 13,
                     i % 13
                 )));
             }
-            check_rows(&self.inner, slice, &u, wind.as_deref())?;
-            let before = slice.to_vec();
-            let d = &self.inner;
-            py.detach(|| step_rows(d, slice, &u, wind.as_deref()));
-            let checked = check_next_rows(d, &before, slice);
-            if checked.is_err() {
-                // Leave `states` as it was: a refused batch changes nothing.
-                slice.copy_from_slice(&before);
-            }
-            checked?;
+            step_rows(py, &self.inner, slice, &u, wind.as_deref())?;
             drop(rw);
             Ok(arr.clone().into_any())
         } else {
@@ -292,11 +267,7 @@ impl PyDynamics {
                     "`states` has {n} rows but `inputs` has {nu}"
                 )));
             }
-            check_rows(&self.inner, &xs, &u, wind.as_deref())?;
-            let before = xs.clone();
-            let d = &self.inner;
-            py.detach(|| step_rows(d, &mut xs, &u, wind.as_deref()));
-            check_next_rows(d, &before, &xs)?;
+            step_rows(py, &self.inner, &mut xs, &u, wind.as_deref())?;
             let out = numpy::PyArray1::from_vec(py, xs).reshape([n, 13])?;
             Ok(out.into_any())
         }
