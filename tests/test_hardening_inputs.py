@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import threading
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -82,6 +83,60 @@ def test_step_batch_refuses_exactly_what_step_refuses(
     # and good rows still step like step
     out = dyn.step_batch(np.stack([x, x]), np.stack([u, u]))
     np.testing.assert_array_equal(out[0], dyn.step(x, u))
+
+
+def test_step_batch_over_several_chunks_refuses_the_first_row_of_the_first_check(
+    dyn: wl.Dynamics, trimmed: tuple[np.ndarray, np.ndarray]
+) -> None:
+    """Rows are checked in parallel chunks of 256: the error is still the one a row-by-row
+    check gives (every state, then every input, then every wind, then every new state),
+    and a refused batch changes no row of any chunk, also those already stepped."""
+    x, u = trimmed
+    n = 700  # three chunks
+    xs0 = np.tile(x, (n, 1))
+    xs0[:, 0] = np.arange(n)
+    us0 = np.tile(u, (n, 1))
+    ws0 = np.tile([0.0, 2.0, 0.0], (n, 1))
+
+    def refused(edit: Callable[[np.ndarray, np.ndarray, np.ndarray], None]) -> str:
+        xs, us, ws = xs0.copy(), us0.copy(), ws0.copy()
+        edit(xs, us, ws)
+        keep = xs.copy()
+        with pytest.raises(wl.WingslevelError) as new:
+            dyn.step_batch(xs, us, ws)
+        with pytest.raises(type(new.value)) as inplace:
+            dyn.step_batch(xs, us, ws, inplace=True)
+        assert str(inplace.value) == str(new.value)
+        np.testing.assert_array_equal(np.nan_to_num(xs), np.nan_to_num(keep))
+        return str(new.value)
+
+    def late_state_early_input(xs: np.ndarray, us: np.ndarray, ws: np.ndarray) -> None:
+        us[3, 1] = 10.0
+        xs[660, 6:10] = 0.0
+
+    assert "states[660]" in refused(late_state_early_input)
+
+    def two_inputs(xs: np.ndarray, us: np.ndarray, ws: np.ndarray) -> None:
+        us[650, 3] = 1.5
+        us[300, 1] = 10.0
+
+    assert "inputs[300]" in refused(two_inputs)
+
+    def wind(xs: np.ndarray, us: np.ndarray, ws: np.ndarray) -> None:
+        ws[520, 2] = math.inf
+
+    assert "`wind_ned`[520" in refused(wind)
+
+    def spins(xs: np.ndarray, us: np.ndarray, ws: np.ndarray) -> None:
+        xs[690, 10] = 1.6e16
+        xs[400, 11] = 1.6e16
+
+    message = refused(spins)  # refused after the step
+    assert "row 400 of `states`" in message or "states[400] (p, q, r)" in message
+    # the same rows accepted step as step does, row by row
+    out = dyn.step_batch(xs0, us0, ws0)
+    for i in (0, 255, 256, 699):
+        np.testing.assert_array_equal(out[i], dyn.step(xs0[i], us0[i], ws0[i]))
 
 
 def test_aileron_beyond_its_limit_is_refused_with_the_limit(
