@@ -51,6 +51,15 @@ const fn kept_row(i: usize) -> Option<usize> {
     }
 }
 
+/// The rows `lo..hi` of the error state in segments over which [`kept_row`] is the same
+/// kind: `Some(o)` where row `i` is kept as `i - o`, `None` where it is zero.
+const ROW_SEGMENTS: [(usize, usize, Option<usize>); 4] = [
+    (0, 9, Some(0)),
+    (9, 17, None),
+    (17, 20, Some(8)),
+    (20, N, None),
+];
+
 /// Entry `(i, c)` of the 3 x 3 block `a` times rows `k0..k0 + 3` of `m`, in nalgebra's
 /// order.
 #[inline(always)]
@@ -130,17 +139,72 @@ impl<L: Lane> Covariance<L> {
         f.times(|k, c| entry(fp, c, k).unwrap_or(L::splat(0.0)), fpf);
         let fpf = &*fpf;
         let dt2 = dt * dt;
+        // Entry (i, j), i >= j: `entry(fp, i, j)` is `fp[i - o][j]` in a segment of kept
+        // rows with offset `o` and zero elsewhere, and `entry(fp, j, i)` is `fp[r][i]`
+        // when row `j` is kept as `r`. Both are fixed over a segment, so each segment's
+        // loop has no test per entry.
+        let mut set = |i: usize, j: usize, a: Option<L>, b: Option<L>, a2, b2| {
+            let v = self.c[j][i] + sum(a, b) * dt + sum(a2, b2) * 0.5 * dt2;
+            self.c[j][i] = v;
+            self.c[i][j] = v;
+        };
         for j in 0..N {
-            for i in j..N {
-                let v = self.c[j][i]
-                    + sum(entry(fp, i, j), entry(fp, j, i)) * dt
-                    + sum(entry(fpf, i, j), entry(fpf, j, i)) * 0.5 * dt2;
-                self.c[j][i] = v;
-                self.c[i][j] = v;
+            let rj = kept_row(j);
+            for &(lo, hi, off) in &ROW_SEGMENTS {
+                let lo = lo.max(j);
+                match (off, rj) {
+                    (Some(o), Some(r)) => {
+                        for i in lo..hi {
+                            let (a, b) = (fp[i - o][j], fp[r][i]);
+                            set(i, j, Some(a), Some(b), Some(fpf[i - o][j]), Some(fpf[r][i]));
+                        }
+                    }
+                    (Some(o), None) => {
+                        for i in lo..hi {
+                            set(i, j, Some(fp[i - o][j]), None, Some(fpf[i - o][j]), None);
+                        }
+                    }
+                    (None, Some(r)) => {
+                        for i in lo..hi {
+                            set(i, j, None, Some(fp[r][i]), None, Some(fpf[r][i]));
+                        }
+                    }
+                    (None, None) => {
+                        for i in lo..hi {
+                            set(i, j, None, None, None, None);
+                        }
+                    }
+                }
             }
         }
         for (i, q) in qd.iter().enumerate() {
             self.c[i][i] = self.c[i][i] + *q;
+        }
+    }
+
+    /// `P(i, j) <- keep(P(i, j), P(i, j) - ph_i k_j)` on and below the diagonal, mirrored.
+    /// The entries are independent, so the column's loop is unrolled by three (each entry
+    /// gets the same operations; the loop's own counting is shared).
+    #[inline(always)]
+    fn subtract(&mut self, ph: &[L; N], k: &[L; N], keep: impl Fn(L, L) -> L) {
+        for (j, &kj) in k.iter().enumerate() {
+            let mut entry = |i: usize| {
+                let old = self.c[j][i];
+                let v = keep(old, old - ph[i] * kj);
+                self.c[j][i] = v;
+                self.c[i][j] = v;
+            };
+            let mut i = j;
+            while i + 3 <= N {
+                entry(i);
+                entry(i + 1);
+                entry(i + 2);
+                i += 3;
+            }
+            while i < N {
+                entry(i);
+                i += 1;
+            }
         }
     }
 
@@ -171,18 +235,31 @@ impl<L: Lane> Covariance<L> {
         if !L::any(ok) {
             return (k, ok);
         }
-        let all = !L::any(!ok);
-        for j in 0..N {
-            for i in j..N {
-                let old = self.c[j][i];
-                let mut v = old - ph[i] * k[j];
-                if !all {
-                    v = L::select(ok, v, old);
-                }
-                self.c[j][i] = v;
-                self.c[i][j] = v;
-            }
+        // Two copies of the triangle loop, so that the usual one (every lane applies the
+        // update) has no test per entry.
+        if L::any(!ok) {
+            self.subtract(&ph, &k, |old, v| L::select(ok, v, old));
+        } else {
+            self.subtract(&ph, &k, |_, v| v);
         }
         (k, ok)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn row_segments_are_kept_row() {
+        let mut next = 0;
+        for (lo, hi, off) in ROW_SEGMENTS {
+            assert_eq!(lo, next, "the segments cover the rows in order");
+            for i in lo..hi {
+                assert_eq!(kept_row(i), off.map(|o| i - o), "row {i}");
+            }
+            next = hi;
+        }
+        assert_eq!(next, N);
     }
 }
