@@ -8,7 +8,7 @@
 //! that fails them is checked row by row, and an error is formed only for its first
 //! refused row of each check.
 
-use super::{CHUNK, step_rows_flat_on};
+use super::{CHUNK, chunk_rows, flat_rows, step_rows_flat_on};
 use crate::dynamics::{Dynamics, check_wind};
 use crate::error::Error;
 use crate::lane::isa::{self, Isa};
@@ -77,20 +77,9 @@ pub fn step_many_flat_checked_on(
     inputs: &[f64],
     winds: Option<&[f64]>,
 ) -> Result<(), RowError> {
-    assert_eq!(states.len() % 13, 0, "states rows of 13 values");
-    let n = states.len() / 13;
-    assert_eq!(
-        inputs.len(),
-        4 * n,
-        "inputs rows of 4 values, one per state"
-    );
-    if let Some(w) = winds {
-        assert_eq!(w.len(), 3 * n, "wind rows of 3 values, one per state");
-    }
+    let n = flat_rows(states, inputs, winds);
     let body = |(k, xs): (usize, &mut [f64])| {
-        let (i0, rows) = (k * CHUNK, xs.len() / 13);
-        let us = &inputs[4 * i0..4 * (i0 + rows)];
-        let ws = winds.map(|w| &w[3 * i0..3 * (i0 + rows)]);
+        let (i0, us, ws) = chunk_rows(k, xs, inputs, winds);
         check_and_step(isa, d, i0, xs, us, ws)
     };
     let mut chunks: Vec<Chunk> = if n <= CHUNK {

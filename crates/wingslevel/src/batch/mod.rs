@@ -91,6 +91,24 @@ pub fn step_many_flat_on(
     inputs: &[f64],
     winds: Option<&[f64]>,
 ) {
+    let n = flat_rows(states, inputs, winds);
+    let body = |(k, xs): (usize, &mut [f64])| {
+        let (_, us, ws) = chunk_rows(k, xs, inputs, winds);
+        step_rows_flat_on(isa, d, xs, us, ws);
+    };
+    if n <= CHUNK {
+        states.chunks_mut(13 * CHUNK).enumerate().for_each(body);
+    } else {
+        states.par_chunks_mut(13 * CHUNK).enumerate().for_each(body);
+    }
+}
+
+/// The number of rows of flat `states` (13 values each), with one row of 4 `inputs` and
+/// of 3 `winds` (if any) per state.
+///
+/// # Panics
+/// If the slices are not rows of those lengths, as many of each.
+fn flat_rows(states: &[f64], inputs: &[f64], winds: Option<&[f64]>) -> usize {
     assert_eq!(states.len() % 13, 0, "states rows of 13 values");
     let n = states.len() / 13;
     assert_eq!(
@@ -101,17 +119,21 @@ pub fn step_many_flat_on(
     if let Some(w) = winds {
         assert_eq!(w.len(), 3 * n, "wind rows of 3 values, one per state");
     }
-    let body = |(k, xs): (usize, &mut [f64])| {
-        let (i0, rows) = (k * CHUNK, xs.len() / 13);
-        let us = &inputs[4 * i0..4 * (i0 + rows)];
-        let ws = winds.map(|w| &w[3 * i0..3 * (i0 + rows)]);
-        step_rows_flat_on(isa, d, xs, us, ws);
-    };
-    if n <= CHUNK {
-        states.chunks_mut(13 * CHUNK).enumerate().for_each(body);
-    } else {
-        states.par_chunks_mut(13 * CHUNK).enumerate().for_each(body);
-    }
+    n
+}
+
+/// The first row of chunk `k` of flat states (`xs`, [`CHUNK`] rows but the last), and the
+/// inputs and winds of its rows.
+fn chunk_rows<'a>(
+    k: usize,
+    xs: &[f64],
+    inputs: &'a [f64],
+    winds: Option<&'a [f64]>,
+) -> (usize, &'a [f64], Option<&'a [f64]>) {
+    let (i0, rows) = (k * CHUNK, xs.len() / 13);
+    let us = &inputs[4 * i0..4 * (i0 + rows)];
+    let ws = winds.map(|w| &w[3 * i0..3 * (i0 + rows)]);
+    (i0, us, ws)
 }
 
 /// One RK4 step of one group of lanes: the physics, compiled once per level (the chunk
