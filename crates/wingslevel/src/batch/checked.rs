@@ -4,15 +4,15 @@
 //! The checks run inside the same parallel pass as the step, chunk by chunk. Each chunk
 //! first tests all of its values for finiteness in one pass ([`all_finite`]) and each row
 //! for the rest (quaternion norm, input limits); these are the predicates the detailed
-//! validators themselves start with ([`state_ok`], [`Dynamics::inputs_ok`]). Only a chunk
-//! that fails them is checked row by row, and an error is formed only for its first
-//! refused row of each check.
+//! validators themselves start with ([`crate::state::state_ok`], [`Dynamics::inputs_ok`]).
+//! Only a chunk that fails them is checked row by row with the detailed checks, which
+//! decide, and an error is kept only for its first refused row of each check.
 
 use super::{CHUNK, chunk_rows, flat_rows, step_rows_flat_on};
 use crate::dynamics::{Dynamics, check_wind};
 use crate::error::Error;
 use crate::lane::isa::{self, Isa};
-use crate::state::{Inputs, State, all_finite, quat_norm_ok, state_ok, validate_state};
+use crate::state::{Inputs, State, all_finite, quat_norm_ok, validate_state};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -132,21 +132,22 @@ fn check_and_step(
     ws: Option<&[f64]>,
 ) -> Chunk {
     let mut refused: [Option<RowError>; 4] = Default::default();
+    // The quick tests decide only that every row passes; where they do not, the detailed
+    // checks decide, row by row.
     if !accepted(d, xs, us, ws) {
         refuse_rows(d, i0, xs, us, ws, &mut refused);
-        return Chunk {
-            refused,
-            before: None,
-        };
+        if refused.iter().any(Option::is_some) {
+            return Chunk {
+                refused,
+                before: None,
+            };
+        }
     }
     let before = xs.to_vec();
     step_rows_flat_on(isa, d, xs, us, ws);
     if !(all_finite(xs) && rows(xs).all(quat_norm_ok)) {
         for (j, (next, x)) in rows(xs).zip(rows(&before)).enumerate() {
-            if !state_ok(next) {
-                let e = d
-                    .check_next(&State::from(*x), &State::from(*next))
-                    .expect_err("state_ok refused the new state");
+            if let Err(e) = d.check_next(&State::from(*x), &State::from(*next)) {
                 refused[RowCheck::Next as usize].get_or_insert(RowError {
                     row: i0 + j,
                     check: RowCheck::Next,
@@ -168,7 +169,7 @@ fn rows(xs: &[f64]) -> impl Iterator<Item = &[f64; 13]> {
 }
 
 /// Whether every row of a chunk passes the checks before the step: the same tests as
-/// [`state_ok`], [`Dynamics::inputs_ok`] and [`check_wind`] row by row, with the
+/// [`crate::state::state_ok`], [`Dynamics::inputs_ok`] and [`check_wind`] row by row, with the
 /// finiteness of the whole chunk tested in one pass.
 fn accepted(d: &Dynamics, xs: &[f64], us: &[f64], ws: Option<&[f64]>) -> bool {
     all_finite(xs)
@@ -180,8 +181,8 @@ fn accepted(d: &Dynamics, xs: &[f64], us: &[f64], ws: Option<&[f64]>) -> bool {
             .all(|u| d.inputs_in_limits(u.try_into().expect("rows of 4")))
 }
 
-/// The first refused row of each check before the step, in a chunk that is not
-/// [`accepted`], with the error of the detailed check.
+/// The first refused row of each check before the step, with its error, by the detailed
+/// checks (for a chunk that is not [`accepted`]).
 fn refuse_rows(
     d: &Dynamics,
     i0: usize,
@@ -198,21 +199,16 @@ fn refuse_rows(
         });
     };
     for (j, x) in rows(xs).enumerate() {
-        if !state_ok(x) {
-            let e = validate_state(&State::from(*x)).expect_err("state_ok refused the state");
+        if let Err(e) = validate_state(&State::from(*x)) {
             refuse(RowCheck::State, j, e);
         }
-        let u: [f64; 4] = std::array::from_fn(|c| us[4 * j + c]);
-        if !d.inputs_ok(&u) {
-            let e = d
-                .check_inputs(&Inputs::from_array(u))
-                .expect_err("inputs_ok refused the inputs");
+        let u = Inputs::from_array(std::array::from_fn(|c| us[4 * j + c]));
+        if let Err(e) = d.check_inputs(&u) {
             refuse(RowCheck::Inputs, j, e);
         }
         if let Some(w) = ws {
             let w = Vector3::new(w[3 * j], w[3 * j + 1], w[3 * j + 2]);
-            if !all_finite(w.as_slice()) {
-                let e = check_wind(&w).expect_err("a non-finite wind");
+            if let Err(e) = check_wind(&w) {
                 refuse(RowCheck::Wind, j, e);
             }
         }
