@@ -1,6 +1,8 @@
 //! Criterion benchmark of batched open-loop steps: N aircraft near the 25 m/s trim (the
 //! examples' open-loop fleet, `examples/support/mod.rs`) stepped once by
-//! `wingslevel::batch::step_many` (rayon over chunks of 256), N = 1 .. 65,536.
+//! `wingslevel::batch::step_many` (rayon over chunks of 256), N = 1 .. 65,536; at N = 4,096
+//! also the flat-row forms, unchecked and checked (`step_many_flat`,
+//! `step_many_flat_checked`, which `Dynamics.step_batch` uses).
 //! Throughput is in aircraft-steps per second.
 
 #[path = "../examples/support/mod.rs"]
@@ -9,7 +11,7 @@ mod support;
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::time::Duration;
 use support::{open_loop_fleet, trimmed_aerosonde};
-use wingslevel::batch::step_many;
+use wingslevel::batch::{step_many, step_many_flat, step_many_flat_checked};
 
 fn bench_batch(c: &mut Criterion) {
     let (d, t) = trimmed_aerosonde();
@@ -28,6 +30,26 @@ fn bench_batch(c: &mut Criterion) {
             b.iter(|| step_many(&d, &mut buf, &us, Some(&ws)))
         });
         if n == 4096 {
+            // Flat rows (the numpy layout), unchecked and with every row checked as
+            // `Dynamics.step_batch` checks them: the cost of the checks.
+            let flat = |v: &[f64]| v.to_vec();
+            let xf: Vec<f64> = xs.iter().flat_map(|x| x.iter().copied()).collect();
+            let uf: Vec<f64> = us.iter().flat_map(|u| u.to_array()).collect();
+            let wf: Vec<f64> = ws.iter().flat_map(|w| w.iter().copied()).collect();
+            let mut buf = flat(&xf);
+            g.bench_with_input(BenchmarkId::new("step_many_flat_wind", n), &n, |b, _| {
+                b.iter(|| step_many_flat(&d, &mut buf, &uf, Some(&wf)))
+            });
+            let mut buf = flat(&xf);
+            g.bench_with_input(
+                BenchmarkId::new("step_many_flat_checked_wind", n),
+                &n,
+                |b, _| {
+                    b.iter(|| {
+                        step_many_flat_checked(&d, &mut buf, &uf, Some(&wf)).expect("accepted")
+                    })
+                },
+            );
             // The same from a fresh copy each time, to show the state is not degenerate.
             g.bench_with_input(BenchmarkId::new("step_many_fresh", n), &n, |b, _| {
                 b.iter_batched_ref(
