@@ -125,6 +125,33 @@ impl History {
         }
     }
 
+    /// The spare capacity of every column (reserved, not yet written), as (address, bytes):
+    /// what [`super::prefault`] maps in ahead of the recording.
+    pub(super) fn spare_regions(&self) -> Vec<(usize, usize)> {
+        fn spare<T>(v: &Vec<T>) -> (usize, usize) {
+            let size = std::mem::size_of::<T>();
+            (
+                v.as_ptr() as usize + v.len() * size,
+                (v.capacity() - v.len()) * size,
+            )
+        }
+        vec![
+            spare(&self.t),
+            spare(&self.state),
+            spare(&self.inputs),
+            spare(&self.euler),
+            spare(&self.va),
+            spare(&self.alpha),
+            spare(&self.beta),
+            spare(&self.chi),
+            spare(&self.commands),
+            spare(&self.segment),
+            spare(&self.kind),
+            spare(&self.lateral_error),
+            spare(&self.wind_ned),
+        ]
+    }
+
     /// Append the samples of `other` after those of `self` (column by column).
     pub fn append(&mut self, other: History) {
         self.t.extend_from_slice(&other.t);

@@ -17,6 +17,7 @@ mod filter_lanes;
 pub mod group;
 mod held;
 pub mod history;
+mod prefault;
 pub mod record;
 mod run_loop;
 pub mod simulator;

@@ -3,6 +3,7 @@
 //! groups of [`super::run_batch`] so all follow the same rules.
 
 use super::history::{History, SAMPLE_BYTES};
+use super::prefault::Prefault;
 use super::record::StepRecord;
 use super::simulator::Simulator;
 use crate::error::{Error, Result};
@@ -29,6 +30,8 @@ pub const MAX_HISTORY_BYTES: usize = 1 << 36;
 /// and no copy; a longer one starts there and grows with the samples actually kept. A
 /// reservation is address space: its pages take memory only once samples are written,
 /// so a plan that ends after 95 s costs 95 s of history, whatever the duration asked.
+/// (A run that no plan end can stop early records its whole reservation: there a helper
+/// maps the pages in ahead of the recording, [`Prefault`]; a grown history is not.)
 const INITIAL_HISTORY_BYTES: usize = 1 << 26;
 
 /// The samples to reserve for a run that may keep `samples`.
@@ -45,6 +48,8 @@ pub(super) struct RunLoop<'a> {
     record_every: usize,
     stop_at_plan_end: bool,
     h: History,
+    /// Maps the reserved history in ahead of the recording (a long run's only).
+    prefault: Prefault,
     end: RunEnd,
     stop: &'a StopFlag,
 }
@@ -82,20 +87,20 @@ impl<'a> RunLoop<'a> {
                 ),
             ));
         }
-        Ok(RunLoop {
+        Ok(RunLoop::with_history(
             n,
-            k: 0,
             record_every,
             stop_at_plan_end,
-            h: History::with_capacity(initial_samples(samples)),
-            end: RunEnd::Duration,
+            History::with_capacity(initial_samples(samples)),
+            !bounded,
             stop,
-        })
+        ))
     }
 
-    /// The bookkeeping of `steps` steps ([`Simulator::run_steps`]).
+    /// The bookkeeping of `steps` steps of `sim` ([`Simulator::run_steps`]).
     /// The history grows with the samples kept, as in [`RunLoop::new`].
     pub(super) fn with_steps(
+        sim: &Simulator,
         steps: usize,
         stop_at_plan_end: bool,
         record_every: usize,
@@ -104,21 +109,48 @@ impl<'a> RunLoop<'a> {
         if record_every == 0 {
             return Err(Error::argument("record_every", 0, "an integer >= 1"));
         }
-        Ok(RunLoop {
-            n: steps,
+        let bounded = stop_at_plan_end && sim.manager.can_finish();
+        Ok(RunLoop::with_history(
+            steps,
+            record_every,
+            stop_at_plan_end,
+            History::with_capacity(initial_samples((steps / record_every).saturating_add(2))),
+            !bounded,
+            stop,
+        ))
+    }
+
+    /// A run over `h`, its reserved memory mapped in ahead ([`Prefault`]) only if the run
+    /// will record all of it (`fills`: no plan end can stop it early), so that a plan that
+    /// ends early still takes only the memory of its samples.
+    fn with_history(
+        n: usize,
+        record_every: usize,
+        stop_at_plan_end: bool,
+        h: History,
+        fills: bool,
+        stop: &'a StopFlag,
+    ) -> Self {
+        RunLoop {
+            n,
             k: 0,
             record_every,
             stop_at_plan_end,
-            h: History::with_capacity(initial_samples((steps / record_every).saturating_add(2))),
+            prefault: if fills {
+                Prefault::start(&h)
+            } else {
+                Prefault::default()
+            },
+            h,
             end: RunEnd::Duration,
             stop,
-        })
+        }
     }
 
     /// Record `rec`, growing the history if full; an error naming `record_every` if the
     /// memory for it cannot be had.
     pub(super) fn record(&mut self, rec: &StepRecord) -> Result<()> {
-        if self.h.t.len() == self.h.t.capacity() && !self.h.try_grow() {
+        if self.h.t.len() == self.h.t.capacity() && !self.grow() {
             return Err(Error::memory(
                 "record_every",
                 self.record_every,
@@ -172,7 +204,16 @@ impl<'a> RunLoop<'a> {
         Ok(false)
     }
 
-    pub(super) fn finish(self) -> (History, RunEnd) {
+    /// Grow the history ([`History::try_grow`]) once the helper mapping it in has ended
+    /// (growing reallocates).
+    #[cold]
+    fn grow(&mut self) -> bool {
+        self.prefault.wait();
+        self.h.try_grow()
+    }
+
+    pub(super) fn finish(mut self) -> (History, RunEnd) {
+        self.prefault.wait();
         (self.h, self.end)
     }
 }

@@ -250,7 +250,7 @@ impl Simulator {
         record_every: usize,
         hold_inputs: Option<Inputs>,
     ) -> Result<(History, RunEnd)> {
-        let r = RunLoop::with_steps(steps, stop_at_plan_end, record_every, &NEVER)?;
+        let r = RunLoop::with_steps(self, steps, stop_at_plan_end, record_every, &NEVER)?;
         let hold = hold_inputs.map(|u| move |_: &Inputs| u);
         let hold: InputOverride = hold.as_ref().map(|f| f as &dyn Fn(&Inputs) -> Inputs);
         let overrides = [hold];
@@ -267,7 +267,9 @@ impl Simulator {
     }
 
     /// Run for `duration` seconds or until the plan ends (if `stop_at_plan_end`), recording
-    /// every `record_every`-th step (>= 1) plus the initial sample.
+    /// the state after every `record_every`-th step (>= 1), and after the last step when the
+    /// plan ends between two of them (the start is not recorded: it is the state before the
+    /// run).
     pub fn run(
         &mut self,
         duration: f64,

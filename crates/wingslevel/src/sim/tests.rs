@@ -312,6 +312,21 @@ mod single_and_batch {
             }
         }
     }
+
+    /// A long run that no plan end can stop (its reserved history mapped in ahead by the
+    /// prefault helper while it records) keeps the bits of the same run that its plan
+    /// could have stopped (no helper: the plan of five turns lasts longer).
+    #[test]
+    fn a_history_mapped_in_ahead_keeps_the_runs_bits() {
+        let (dur, samples) = (160.0, 16_000);
+        assert!(samples * super::super::history::SAMPLE_BYTES >= super::super::prefault::MIN_BYTES);
+        let make = || sim(0.01, 5.0, true, 7);
+        let (ha, ea) = make().run(dur, false, 1).unwrap();
+        let (hb, eb) = make().run(dur, true, 1).unwrap();
+        assert_eq!((ea, eb), (RunEnd::Duration, RunEnd::Duration));
+        assert_eq!(ha.len(), samples, "one sample per step");
+        assert_eq!(history_bits(&ha), history_bits(&hb));
+    }
 }
 
 mod autopilots_in_lanes {
