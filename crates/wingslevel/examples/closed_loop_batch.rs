@@ -7,9 +7,10 @@
 //!
 //! `cargo run --release -p wingslevel --example closed_loop_batch [N]`
 //!
-//! `closed_loop_batch N profile K` instead makes K calls of `run_batch` alone on one
-//! thread (for callgrind: instructions per aircraft-step are the difference of two K
-//! over the difference of their N * 100 * K).
+//! `closed_loop_batch N profile K [THREADS]` instead makes K calls of `run_batch` alone,
+//! on one thread unless THREADS is given (for callgrind: instructions per aircraft-step
+//! are the difference of two K over the difference of their N * 100 * K; for wall time,
+//! `time` two K).
 //!
 //! With `WINGSLEVEL_EXAMPLE_SENSORS=vn200` (or `hobby`) the fleet flies on those sensors
 //! and the estimator.
@@ -41,7 +42,7 @@ fn main() {
     let n = count_arg(1, 1024);
     if std::env::args().nth(2).as_deref() == Some("profile") {
         let k = count_arg(3, 1);
-        let pool = pool(1);
+        let pool = pool(count_arg(4, 1));
         let mut a = fleet(n);
         pool.install(|| {
             for _ in 0..k {
