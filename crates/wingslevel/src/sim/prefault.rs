@@ -15,10 +15,14 @@
 //! anything: the values and the results are the same, whether it runs, loses the race or
 //! is not available (elsewhere, and on older kernels, nothing is done).
 //!
-//! The helper is given addresses only. It is joined before the history can be grown
-//! (reallocated) or handed over, so it never works on memory the run has released.
+//! The helper is given addresses only. It is stopped (between two slices) and joined
+//! before the history can be grown (reallocated) or handed over, and when a run ends early
+//! on an error, so it never works on memory the run has released, and an early end does
+//! not wait for the rest of the mapping.
 
 use super::history::History;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Reserved history, in bytes, from which a run's history is mapped in ahead
 /// (about 12,900 samples, two minutes at 100 Hz): below it, the faults cost less than
@@ -29,10 +33,10 @@ pub(super) const MIN_BYTES: usize = 1 << 22;
 #[cfg(target_os = "linux")]
 const SLICES: usize = 16;
 
-/// A helper thread mapping a history's reserved memory in, joined on [`Prefault::wait`]
-/// or when dropped.
+/// A helper thread mapping a history's reserved memory in (and the flag that stops it),
+/// stopped and joined on [`Prefault::stop`] or when dropped.
 #[derive(Debug, Default)]
-pub(super) struct Prefault(Option<std::thread::JoinHandle<()>>);
+pub(super) struct Prefault(Option<(std::thread::JoinHandle<()>, Arc<AtomicBool>)>);
 
 impl Prefault {
     /// Start mapping in the spare capacity of `h`'s columns if it is at least
@@ -43,11 +47,13 @@ impl Prefault {
             let (page, regions) = page_regions(h);
             let bytes: usize = regions.iter().map(|r| r.1).sum();
             if bytes >= MIN_BYTES {
+                let stop = Arc::new(AtomicBool::new(false));
+                let flag = Arc::clone(&stop);
                 let helper = std::thread::Builder::new()
                     .name("wingslevel-prefault".into())
-                    .spawn(move || populate(page, &regions));
+                    .spawn(move || populate(page, &regions, &flag));
                 // Without a thread the pages are mapped in by the writes, as usual.
-                return Prefault(helper.ok());
+                return Prefault(helper.ok().map(|h| (h, stop)));
             }
         }
         #[cfg(not(target_os = "linux"))]
@@ -55,9 +61,10 @@ impl Prefault {
         Prefault(None)
     }
 
-    /// Wait for the helper (if any) to end.
-    pub(super) fn wait(&mut self) {
-        if let Some(helper) = self.0.take() {
+    /// Stop the helper (if any) after its current slice, and wait for it to end.
+    pub(super) fn stop(&mut self) {
+        if let Some((helper, stop)) = self.0.take() {
+            stop.store(true, Ordering::Relaxed);
             // The helper does not panic; if it did, the pages are simply mapped by writes.
             let _ = helper.join();
         }
@@ -66,7 +73,7 @@ impl Prefault {
 
 impl Drop for Prefault {
     fn drop(&mut self) {
-        self.wait();
+        self.stop();
     }
 }
 
@@ -92,11 +99,14 @@ fn page_regions(h: &History) -> (usize, Vec<(usize, usize)>) {
 }
 
 /// Map in `regions` (whole pages of `page` bytes), slice `k` of every region before slice
-/// `k + 1` of any.
+/// `k + 1` of any, until `stop` is set.
 #[cfg(target_os = "linux")]
-fn populate(page: usize, regions: &[(usize, usize)]) {
+fn populate(page: usize, regions: &[(usize, usize)], stop: &AtomicBool) {
     for k in 0..SLICES {
         for &(start, bytes) in regions {
+            if stop.load(Ordering::Relaxed) {
+                return;
+            }
             // Slice bounds on whole pages.
             let pages = bytes / page;
             let (a, b) = (pages * k / SLICES, pages * (k + 1) / SLICES);
@@ -173,6 +183,29 @@ mod tests {
     }
 
     #[test]
+    fn a_stopped_helper_ends_at_once() {
+        // About 650 MB reserved: mapping it all in would take far longer than the wait.
+        let h = History::with_capacity(2_000_000);
+        let mut p = Prefault::start(&h);
+        assert!(p.0.is_some());
+        let t = std::time::Instant::now();
+        p.stop();
+        assert!(p.0.is_none());
+        let (page, regions) = page_regions(&h);
+        let state = regions[1];
+        let (res, all) = resident(state, page);
+        assert!(
+            res < all,
+            "stopped before the end: {res} of {all} pages resident"
+        );
+        assert!(
+            t.elapsed() < std::time::Duration::from_secs(5),
+            "{:?}",
+            t.elapsed()
+        );
+    }
+
+    #[test]
     fn a_short_history_gets_no_helper() {
         let h = History::with_capacity(1000);
         assert!(Prefault::start(&h).0.is_none());
@@ -192,7 +225,13 @@ mod tests {
             h.t.push(i as f64);
             h.state.extend((0..13).map(|c| (13 * i + c) as f64));
         }
-        p.wait();
+        // Let the helper finish (stopping it would leave pages to the writes).
+        let helper = &p.0.as_ref().expect("a helper").0;
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(20);
+        while !helper.is_finished() && std::time::Instant::now() < deadline {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        p.stop();
         assert!(h.t.iter().enumerate().all(|(i, &v)| v == i as f64));
         assert!(h.state.iter().enumerate().all(|(i, &v)| v == i as f64));
         if !kernel_populates() {

@@ -204,16 +204,16 @@ impl<'a> RunLoop<'a> {
         Ok(false)
     }
 
-    /// Grow the history ([`History::try_grow`]) once the helper mapping it in has ended
+    /// Grow the history ([`History::try_grow`]) once the helper mapping it in has stopped
     /// (growing reallocates).
     #[cold]
     fn grow(&mut self) -> bool {
-        self.prefault.wait();
+        self.prefault.stop();
         self.h.try_grow()
     }
 
     pub(super) fn finish(mut self) -> (History, RunEnd) {
-        self.prefault.wait();
+        self.prefault.stop();
         (self.h, self.end)
     }
 }
