@@ -4,9 +4,9 @@
 //! A run reserves its whole history when it starts ([`super::run_loop`]), and for a long
 //! run that is fresh memory: the allocator maps it from the operating system, and each of
 //! its pages is mapped in at its first write, one page fault per 4 KiB. A 10-minute flight
-//! recorded at every step writes 19 MB, about 4,150 faults. Where measured (a virtual
-//! machine) a fault took about 4 us, so 8-16 ms of a 40-50 ms flight went to them, on the
-//! thread that flies.
+//! recorded at every step writes 17 MB, about 4,150 faults. Where measured (a virtual
+//! machine) a fault took 2-4 us, so 8-16 ms of a 40-55 ms flight went to them, on the
+//! thread that flies (BENCHMARKS.md, rounds 20 and 21).
 //!
 //! Here a helper thread asks the kernel to map the reserved pages in (Linux
 //! `madvise(MADV_POPULATE_WRITE)`, kernel 5.14 and later) while the run flies, a slice of
@@ -24,9 +24,10 @@ use super::history::History;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Reserved history, in bytes, from which a run's history is mapped in ahead
-/// (about 12,900 samples, two minutes at 100 Hz): below it, the faults cost less than
-/// starting the helper thread (about 40 us).
+/// Reserved history, in bytes, from which a run's history is mapped in ahead (4 MiB, about
+/// 14,700 samples: 2.5 minutes recorded at every step at 100 Hz). A history that size
+/// takes about 1,000 faults (2-4 ms where measured), far more than starting the helper
+/// thread (about 40 us).
 pub(super) const MIN_BYTES: usize = 1 << 22;
 
 /// Slices of each column mapped in, in turn over the columns.
