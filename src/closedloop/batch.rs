@@ -24,7 +24,11 @@ fn stack_histories<'py>(
     flights: Vec<(History, RunEnd)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let total: usize = flights.iter().map(|(h, _)| h.len()).sum();
-    let mut all = History::with_capacity(total);
+    let mut all = if flights.iter().any(|(h, _)| !h.est.chi.is_empty()) {
+        History::with_estimates(total)
+    } else {
+        History::with_capacity(total)
+    };
     let mut offsets = Vec::with_capacity(flights.len() + 1);
     let mut ends = Vec::with_capacity(flights.len());
     offsets.push(0usize);

@@ -56,6 +56,19 @@ pub struct EstHistory {
 }
 
 impl EstHistory {
+    /// Empty, with room for `n` samples in every column.
+    pub fn with_capacity(n: usize) -> Self {
+        EstHistory {
+            euler: Vec::with_capacity(3 * n),
+            chi: Vec::with_capacity(n),
+            position: Vec::with_capacity(3 * n),
+            va: Vec::with_capacity(n),
+            beta: Vec::with_capacity(n),
+            beta_gps: Vec::with_capacity(n),
+            lateral_error: Vec::with_capacity(n),
+        }
+    }
+
     fn push(&mut self, e: &EstRecord) {
         self.euler.extend_from_slice(&e.euler);
         self.chi.push(e.chi);
@@ -64,6 +77,17 @@ impl EstHistory {
         self.beta.push(e.beta);
         self.beta_gps.push(e.beta_gps);
         self.lateral_error.push(e.lateral_error);
+    }
+
+    /// Room for `n` more samples in every column, or `false` if the memory cannot be had.
+    fn try_reserve(&mut self, n: usize) -> bool {
+        self.euler.try_reserve(3 * n).is_ok()
+            && self.chi.try_reserve(n).is_ok()
+            && self.position.try_reserve(3 * n).is_ok()
+            && self.va.try_reserve(n).is_ok()
+            && self.beta.try_reserve(n).is_ok()
+            && self.beta_gps.try_reserve(n).is_ok()
+            && self.lateral_error.try_reserve(n).is_ok()
     }
 
     fn append(&mut self, o: EstHistory) {
@@ -125,6 +149,15 @@ impl History {
         }
     }
 
+    /// Empty, with room for `n` samples in every column, the estimated ones ([`EstHistory`])
+    /// included: the history of a flight on sensors.
+    pub fn with_estimates(n: usize) -> Self {
+        History {
+            est: EstHistory::with_capacity(n),
+            ..History::with_capacity(n)
+        }
+    }
+
     /// The spare capacity of every column (reserved, not yet written), as (address, bytes):
     /// what [`super::prefault`] maps in ahead of the recording.
     pub(super) fn spare_regions(&self) -> Vec<(usize, usize)> {
@@ -149,6 +182,13 @@ impl History {
             spare(&self.kind),
             spare(&self.lateral_error),
             spare(&self.wind_ned),
+            spare(&self.est.euler),
+            spare(&self.est.chi),
+            spare(&self.est.position),
+            spare(&self.est.va),
+            spare(&self.est.beta),
+            spare(&self.est.beta_gps),
+            spare(&self.est.lateral_error),
         ]
     }
 
@@ -170,8 +210,9 @@ impl History {
         self.est.append(other.est);
     }
 
-    /// Make room for at least one more sample in every column (doubling), or `false` if
-    /// the memory cannot be had (instead of aborting the process).
+    /// Make room for at least one more sample in every column (doubling; the estimated
+    /// ones too when they were reserved), or `false` if the memory cannot be had (instead
+    /// of aborting the process).
     pub(super) fn try_grow(&mut self) -> bool {
         let n = self.t.len().max(16);
         self.t.try_reserve(n).is_ok()
@@ -187,6 +228,7 @@ impl History {
             && self.kind.try_reserve(n).is_ok()
             && self.lateral_error.try_reserve(n).is_ok()
             && self.wind_ned.try_reserve(3 * n).is_ok()
+            && (self.est.chi.capacity() == 0 || self.est.try_reserve(n))
     }
 
     pub(super) fn push(&mut self, r: &StepRecord) {
@@ -212,3 +254,7 @@ impl History {
 
 /// Bytes one recorded sample takes in a [`History`].
 pub const SAMPLE_BYTES: usize = 8 * (1 + 13 + 4 + 3 + 4 + 6 + 1 + 3) + 4 + 1;
+
+/// Bytes one recorded sample adds in the estimated columns ([`EstHistory`]) of a flight
+/// on sensors.
+pub const EST_SAMPLE_BYTES: usize = 8 * (3 + 1 + 3 + 1 + 1 + 1 + 1);

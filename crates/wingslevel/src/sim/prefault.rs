@@ -181,6 +181,8 @@ mod tests {
         assert!(lo + bytes <= t0 + 20_000 * 8, "within the reservation");
         assert!(lo < t0 + 3 * 8 + page && lo + bytes + page > t0 + 20_000 * 8);
         assert_eq!(regions.len(), 13, "every column");
+        let (_, with_est) = page_regions(&History::with_estimates(20_000));
+        assert_eq!(with_est.len(), 20, "and the estimated ones when reserved");
     }
 
     #[test]

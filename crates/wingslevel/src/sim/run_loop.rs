@@ -2,7 +2,7 @@
 //! stop requests, shared by [`Simulator::run`], [`Simulator::run_steps`] and the lock-step
 //! groups of [`super::run_batch`] so all follow the same rules.
 
-use super::history::{History, SAMPLE_BYTES};
+use super::history::{EST_SAMPLE_BYTES, History, SAMPLE_BYTES};
 use super::prefault::Prefault;
 use super::record::StepRecord;
 use super::simulator::Simulator;
@@ -34,9 +34,16 @@ pub const MAX_HISTORY_BYTES: usize = 1 << 36;
 /// maps the pages in ahead of the recording, [`Prefault`]; a grown history is not.)
 const INITIAL_HISTORY_BYTES: usize = 1 << 26;
 
-/// The samples to reserve for a run that may keep `samples`.
-fn initial_samples(samples: usize) -> usize {
-    samples.min(INITIAL_HISTORY_BYTES / SAMPLE_BYTES)
+/// The history to reserve for a run of `sim` that may keep `samples`: at most
+/// [`INITIAL_HISTORY_BYTES`], with the estimated columns when it flies on sensors.
+fn initial_history(sim: &Simulator, samples: usize) -> History {
+    if sim.sensing.is_some() {
+        History::with_estimates(
+            samples.min(INITIAL_HISTORY_BYTES / (SAMPLE_BYTES + EST_SAMPLE_BYTES)),
+        )
+    } else {
+        History::with_capacity(samples.min(INITIAL_HISTORY_BYTES / SAMPLE_BYTES))
+    }
 }
 
 /// The bookkeeping of [`Simulator::run`] (steps left, recording, plan end, envelope,
@@ -73,7 +80,13 @@ impl<'a> RunLoop<'a> {
         let n = steps as usize;
         let samples = (n / record_every).saturating_add(2);
         let bounded = stop_at_plan_end && sim.manager.can_finish();
-        if !bounded && samples.saturating_mul(SAMPLE_BYTES) > MAX_HISTORY_BYTES {
+        let per_sample = SAMPLE_BYTES
+            + if sim.sensing.is_some() {
+                EST_SAMPLE_BYTES
+            } else {
+                0
+            };
+        if !bounded && samples.saturating_mul(per_sample) > MAX_HISTORY_BYTES {
             return Err(Error::memory(
                 "duration",
                 duration,
@@ -83,7 +96,7 @@ impl<'a> RunLoop<'a> {
                      end it sooner; shorten `duration` or raise `record_every`",
                     MAX_HISTORY_BYTES >> 30,
                     sim.dynamics.dt(),
-                    samples as f64 * SAMPLE_BYTES as f64 / (1u64 << 30) as f64,
+                    samples as f64 * per_sample as f64 / (1u64 << 30) as f64,
                 ),
             ));
         }
@@ -91,7 +104,7 @@ impl<'a> RunLoop<'a> {
             n,
             record_every,
             stop_at_plan_end,
-            History::with_capacity(initial_samples(samples)),
+            initial_history(sim, samples),
             !bounded,
             stop,
         ))
@@ -114,7 +127,7 @@ impl<'a> RunLoop<'a> {
             steps,
             record_every,
             stop_at_plan_end,
-            History::with_capacity(initial_samples((steps / record_every).saturating_add(2))),
+            initial_history(sim, (steps / record_every).saturating_add(2)),
             !bounded,
             stop,
         ))

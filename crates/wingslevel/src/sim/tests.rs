@@ -545,6 +545,14 @@ mod sensors {
             assert_eq!(history_bits(&b), history_bits(s));
             assert_eq!(b.est, s.est);
         }
+        // The estimated columns were reserved with the others (20 s every 3 steps: 666
+        // samples and room for 2 more), so recording them never grew a column.
+        for h in &single {
+            assert_eq!(h.len(), 666);
+            assert_eq!(h.est.chi.len(), 666);
+            assert_eq!(h.est.chi.capacity(), 668);
+            assert_eq!(h.est.position.capacity(), 3 * 668);
+        }
     }
 
     /// The bits of every filter's covariance (`None`: no error-state filter).
