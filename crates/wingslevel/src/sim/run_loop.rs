@@ -34,16 +34,18 @@ pub const MAX_HISTORY_BYTES: usize = 1 << 36;
 /// maps the pages in ahead of the recording, [`Prefault`]; a grown history is not.)
 const INITIAL_HISTORY_BYTES: usize = 1 << 26;
 
-/// The history to reserve for a run of `sim` that may keep `samples`: at most
-/// [`INITIAL_HISTORY_BYTES`], with the estimated columns when it flies on sensors.
-fn initial_history(sim: &Simulator, samples: usize) -> History {
-    if sim.sensing.is_some() {
-        History::with_estimates(
-            samples.min(INITIAL_HISTORY_BYTES / (SAMPLE_BYTES + EST_SAMPLE_BYTES)),
-        )
-    } else {
-        History::with_capacity(samples.min(INITIAL_HISTORY_BYTES / SAMPLE_BYTES))
+/// Bytes one sample of `sim`'s history takes (the estimated columns included when it flies
+/// on sensors).
+fn sample_bytes(sim: &Simulator) -> usize {
+    match sim.sensing {
+        Some(_) => SAMPLE_BYTES + EST_SAMPLE_BYTES,
+        None => SAMPLE_BYTES,
     }
+}
+
+/// Whether no plan end can stop a run of `sim` early.
+fn unbounded(sim: &Simulator, stop_at_plan_end: bool) -> bool {
+    !(stop_at_plan_end && sim.manager.can_finish())
 }
 
 /// The bookkeeping of [`Simulator::run`] (steps left, recording, plan end, envelope,
@@ -79,14 +81,10 @@ impl<'a> RunLoop<'a> {
         // `as` saturates: a duration beyond usize::MAX steps is usize::MAX steps.
         let n = steps as usize;
         let samples = (n / record_every).saturating_add(2);
-        let bounded = stop_at_plan_end && sim.manager.can_finish();
-        let per_sample = SAMPLE_BYTES
-            + if sim.sensing.is_some() {
-                EST_SAMPLE_BYTES
-            } else {
-                0
-            };
-        if !bounded && samples.saturating_mul(per_sample) > MAX_HISTORY_BYTES {
+        let per_sample = sample_bytes(sim);
+        if unbounded(sim, stop_at_plan_end)
+            && samples.saturating_mul(per_sample) > MAX_HISTORY_BYTES
+        {
             return Err(Error::memory(
                 "duration",
                 duration,
@@ -101,11 +99,11 @@ impl<'a> RunLoop<'a> {
             ));
         }
         Ok(RunLoop::with_history(
+            sim,
             n,
             record_every,
             stop_at_plan_end,
-            initial_history(sim, samples),
-            !bounded,
+            samples,
             stop,
         ))
     }
@@ -122,28 +120,34 @@ impl<'a> RunLoop<'a> {
         if record_every == 0 {
             return Err(Error::argument("record_every", 0, "an integer >= 1"));
         }
-        let bounded = stop_at_plan_end && sim.manager.can_finish();
         Ok(RunLoop::with_history(
+            sim,
             steps,
             record_every,
             stop_at_plan_end,
-            initial_history(sim, (steps / record_every).saturating_add(2)),
-            !bounded,
+            (steps / record_every).saturating_add(2),
             stop,
         ))
     }
 
-    /// A run over `h`, its reserved memory mapped in ahead ([`Prefault`]) only if the run
-    /// will record all of it (`fills`: no plan end can stop it early), so that a plan that
-    /// ends early still takes only the memory of its samples.
+    /// A run of `n` steps of `sim` that may keep `samples`: its history reserved (at most
+    /// [`INITIAL_HISTORY_BYTES`], the estimated columns included on sensors), and mapped in
+    /// ahead ([`Prefault`]) only if the run will record all of it (no plan end can stop it
+    /// early), so that a plan that ends early still takes only the memory of its samples.
     fn with_history(
+        sim: &Simulator,
         n: usize,
         record_every: usize,
         stop_at_plan_end: bool,
-        h: History,
-        fills: bool,
+        samples: usize,
         stop: &'a StopFlag,
     ) -> Self {
+        let room = samples.min(INITIAL_HISTORY_BYTES / sample_bytes(sim));
+        let h = match sim.sensing {
+            Some(_) => History::with_estimates(room),
+            None => History::with_capacity(room),
+        };
+        let fills = unbounded(sim, stop_at_plan_end);
         RunLoop {
             n,
             k: 0,
