@@ -884,6 +884,7 @@ class _Stack:
         "columns",
         "command_names",
         "ends",
+        "event_offsets",
         "events",
         "has_est",
         "offsets",
@@ -902,7 +903,9 @@ class _Stack:
         self.autopilots: list[str] = out["autopilot_names"]
         self.plans: list[str] = out["plan_labels"]
         self.aircraft: list[str] = out["aircraft_names"]
-        self.events: list[list[dict[str, Any]]] = out["events"]
+        # all flights' events in one list, flight i's at event_offsets[i]:event_offsets[i + 1]
+        self.events: list[dict[str, Any]] = out["events"]
+        self.event_offsets: list[int] = out["event_offsets"]
         self.segments = segments
 
     def rows(self, name: str, i: int) -> Any:
@@ -976,7 +979,7 @@ _STACKED_FIELDS: dict[str, Callable[[_Stack, int, FlightResult], Any]] = {
     "aircraft": lambda st, i, _r: st.aircraft[i],
     "command_names": lambda st, _i, _r: list(st.command_names),
     "segments": lambda st, i, _r: list(st.segments[i]),
-    "events": lambda st, i, _r: st.events[i],
+    "events": lambda st, i, _r: st.events[st.event_offsets[i] : st.event_offsets[i + 1]],
     **{k: _estimated(k, truth) for k, truth in zip(_EST_FIELDS, _TRUTH_OF_EST, strict=True)},
 }
 for _name, _get in _STACKED_FIELDS.items():

@@ -256,6 +256,10 @@ def test_events_in_batches_equal_single_runs(mission: ms.Mission) -> None:
     for a, b in zip(single, batch, strict=True):
         assert a.events and a.events == b.events
         np.testing.assert_array_equal(a.state, b.state)
+    # thinned, the batch comes stacked: each flight's events are cut from one list
+    thin = wl.run_batch([sim(s) for s in (1, 2)], 3600.0, record_every=500)
+    assert type(thin[0]).__name__ == "_StackedFlightResult"
+    assert [b.events for b in thin] == [a.events for a in single]
     # a second run without reset reports only its own events
     s = sim(1)
     first = s.run(120.0, until_plan_end=False)

@@ -10,20 +10,29 @@ use crate::lane::LANES;
 use crate::stop::{NEVER, StopFlag};
 use rayon::prelude::*;
 
-/// [`Simulator::run`] of up to [`LANES`] simulators in lock step ([`fly_group`]). Each
-/// result is bit-identical to that simulator's own `run`.
-fn run_group(
+/// Fly `sims` on the rayon pool in groups of [`LANES`] in lock step ([`fly_group`]), the run
+/// of each simulator set up by `run` from it and its entry of `each` (one `Vec` per
+/// group, one entry per simulator of the group). Each result is bit-identical to that
+/// simulator's own run, whatever the number of threads; results keep the order of `sims`.
+pub(super) fn fly_batch<'a, X: Send>(
     sims: &mut [&mut Simulator],
-    duration: f64,
-    stop_at_plan_end: bool,
-    record_every: usize,
-    stop: &StopFlag,
+    each: Vec<Vec<X>>,
+    run: impl Fn(&Simulator, X) -> Result<RunLoop<'a>> + Sync,
 ) -> Vec<Result<(History, RunEnd)>> {
-    let runs = sims
-        .iter()
-        .map(|s| RunLoop::new(s, duration, stop_at_plan_end, record_every, stop))
+    assert_eq!(
+        each.len(),
+        sims.len().div_ceil(LANES),
+        "one entry per group"
+    );
+    let groups: Vec<Vec<Result<(History, RunEnd)>>> = sims
+        .par_chunks_mut(LANES)
+        .zip(each.into_par_iter())
+        .map(|(g, xs)| {
+            let runs = g.iter().zip(xs).map(|(s, x)| run(s, x)).collect();
+            fly_group(g, runs, &[])
+        })
         .collect();
-    fly_group(sims, runs, &[])
+    groups.into_iter().flatten().collect()
 }
 
 /// Run every simulator in `sims` with [`Simulator::run`]`(duration, stop_at_plan_end,
@@ -62,9 +71,8 @@ pub fn run_batch_stoppable(
     record_every: usize,
     stop: &StopFlag,
 ) -> Vec<Result<(History, RunEnd)>> {
-    let groups: Vec<Vec<Result<(History, RunEnd)>>> = sims
-        .par_chunks_mut(LANES)
-        .map(|g| run_group(g, duration, stop_at_plan_end, record_every, stop))
-        .collect();
-    groups.into_iter().flatten().collect()
+    let each = sims.chunks(LANES).map(|g| vec![(); g.len()]).collect();
+    fly_batch(sims, each, |s, ()| {
+        RunLoop::new(s, duration, stop_at_plan_end, record_every, stop)
+    })
 }

@@ -9,6 +9,7 @@
 //! - `control`: the followers and autopilots of a group in lanes;
 //! - `run_loop`: the bookkeeping shared by every run (steps, recording, plan end);
 //! - [`batch`]: many simulators in lock-step groups on the rayon pool ([`run_batch`]);
+//! - [`stacked`]: a batch recorded straight into one stacked history ([`run_batch_stacked`]);
 //! - [`start`]: the trimmed start at the plan's first segment.
 
 pub mod batch;
@@ -21,6 +22,7 @@ mod prefault;
 pub mod record;
 mod run_loop;
 pub mod simulator;
+pub mod stacked;
 pub mod start;
 mod step;
 #[cfg(test)]
@@ -31,4 +33,5 @@ pub use history::{COMMAND_NAMES, EstHistory, History, SAMPLE_BYTES};
 pub use record::{StepRecord, kind_code};
 pub use run_loop::{MAX_HISTORY_BYTES, RunEnd};
 pub use simulator::Simulator;
+pub use stacked::{StackedRun, planned_rows, run_batch_stacked};
 pub use start::{start_state, start_state_in_wind};

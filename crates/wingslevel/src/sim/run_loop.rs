@@ -6,6 +6,7 @@ use super::history::{EST_SAMPLE_BYTES, History, SAMPLE_BYTES};
 use super::prefault::Prefault;
 use super::record::StepRecord;
 use super::simulator::Simulator;
+use super::stacked::HistoryRows;
 use crate::error::{Error, Result};
 use crate::state;
 use crate::stop::{CHECK_EVERY, StopFlag};
@@ -48,6 +49,35 @@ fn unbounded(sim: &Simulator, stop_at_plan_end: bool) -> bool {
     !(stop_at_plan_end && sim.manager.can_finish())
 }
 
+/// The steps of a run of `sim` over `duration` recorded every `record_every`-th step, or
+/// the error naming the argument out of range.
+fn steps_of(sim: &Simulator, duration: f64, record_every: usize) -> Result<usize> {
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(Error::argument("duration", duration, "a duration > 0 s"));
+    }
+    if record_every == 0 {
+        return Err(Error::argument("record_every", 0, "an integer >= 1"));
+    }
+    // `as` saturates: a duration beyond usize::MAX steps is usize::MAX steps.
+    Ok((duration / sim.dynamics.dt()).round() as usize)
+}
+
+/// The samples a run of `sim` ([`RunLoop::new`]'s arguments) records if it flies to its
+/// end, when that is sure before it starts: its plan cannot end it early (it is not to
+/// stop at the plan's end, or the plan can never end), so it records every
+/// `record_every`-th of its steps and nothing else. `None` otherwise, and for arguments
+/// [`RunLoop::new`] refuses.
+pub(super) fn planned_samples(
+    sim: &Simulator,
+    duration: f64,
+    stop_at_plan_end: bool,
+    record_every: usize,
+) -> Option<usize> {
+    let ends_early = stop_at_plan_end && (sim.manager.can_finish() || sim.manager.finished());
+    let n = steps_of(sim, duration, record_every).ok()?;
+    (!ends_early).then_some(n / record_every)
+}
+
 /// The bookkeeping of [`Simulator::run`] (steps left, recording, plan end, envelope,
 /// stop requests), shared with the lock-step runs of [`run_batch`] so both follow the
 /// same rules.
@@ -57,6 +87,8 @@ pub(super) struct RunLoop<'a> {
     record_every: usize,
     stop_at_plan_end: bool,
     h: History,
+    /// Where the samples go instead of `h`: this run's rows of a batch's stacked history.
+    rows: Option<HistoryRows<'a>>,
     /// Maps the reserved history in ahead of the recording (a long run's only).
     prefault: Prefault,
     end: RunEnd,
@@ -71,15 +103,8 @@ impl<'a> RunLoop<'a> {
         record_every: usize,
         stop: &'a StopFlag,
     ) -> Result<Self> {
-        if !(duration.is_finite() && duration > 0.0) {
-            return Err(Error::argument("duration", duration, "a duration > 0 s"));
-        }
-        if record_every == 0 {
-            return Err(Error::argument("record_every", 0, "an integer >= 1"));
-        }
+        let n = steps_of(sim, duration, record_every)?;
         let steps = (duration / sim.dynamics.dt()).round();
-        // `as` saturates: a duration beyond usize::MAX steps is usize::MAX steps.
-        let n = steps as usize;
         let samples = (n / record_every).saturating_add(2);
         let per_sample = sample_bytes(sim);
         if unbounded(sim, stop_at_plan_end)
@@ -159,14 +184,42 @@ impl<'a> RunLoop<'a> {
                 Prefault::default()
             },
             h,
+            rows: None,
             end: RunEnd::Duration,
             stop,
         }
     }
 
+    /// [`RunLoop::new`] recording into `rows` (of a batch's stacked history) instead of a
+    /// history of its own: `rows` must hold the [`planned_samples`] of the run.
+    pub(super) fn into_rows(
+        sim: &Simulator,
+        duration: f64,
+        stop_at_plan_end: bool,
+        record_every: usize,
+        stop: &'a StopFlag,
+        rows: HistoryRows<'a>,
+    ) -> Result<Self> {
+        Ok(RunLoop {
+            n: steps_of(sim, duration, record_every)?,
+            k: 0,
+            record_every,
+            stop_at_plan_end,
+            h: History::default(),
+            rows: Some(rows),
+            prefault: Prefault::default(),
+            end: RunEnd::Duration,
+            stop,
+        })
+    }
+
     /// Record `rec`, growing the history if full; an error naming `record_every` if the
     /// memory for it cannot be had.
     pub(super) fn record(&mut self, rec: &StepRecord) -> Result<()> {
+        if let Some(rows) = &mut self.rows {
+            rows.push(rec);
+            return Ok(());
+        }
         if self.h.t.len() == self.h.t.capacity() && !self.grow() {
             return Err(Error::memory(
                 "record_every",
