@@ -210,12 +210,19 @@ impl<L: Lane> Covariance<L> {
 
     /// One scalar measurement `y = H dx + n`, `n ~ N(0, r)`, with `H` zero but at the
     /// entries `h` (the same indices in every lane), in the lanes `active`: `P <- P -
-    /// P H^T H P / s` with `s = H P H^T + r`, returned with the gain `K = P H^T / s` and
-    /// the lanes it was applied in (`active` where `s` is positive and finite; the other
-    /// lanes keep `P`).
+    /// P H^T H P / s` with `s = H P H^T + r`, the gain `K = P H^T / s` written into `k`
+    /// (an out-parameter: returned by value, its 21 lanes were copied once more), and the
+    /// lanes it was applied in returned (`active` where `s` is positive and finite; the
+    /// other lanes keep `P`).
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // entries (i, j) and (j, i) together
-    pub(super) fn update(&mut self, h: &[(usize, L)], r: L, active: L::Mask) -> ([L; N], L::Mask) {
+    pub(super) fn update(
+        &mut self,
+        h: &[(usize, L)],
+        r: L,
+        active: L::Mask,
+        k: &mut [L; N],
+    ) -> L::Mask {
         let mut ph = [L::splat(0.0); N];
         for &(j, hj) in h {
             for (i, p) in ph.iter_mut().enumerate() {
@@ -228,21 +235,20 @@ impl<L: Lane> Covariance<L> {
         }
         let s = s + r;
         let ok = active & s.gt(L::splat(0.0)) & s.abs().lt(L::splat(f64::INFINITY));
-        let mut k = ph;
-        for v in k.iter_mut() {
-            *v = *v / s;
+        for (v, p) in k.iter_mut().zip(&ph) {
+            *v = *p / s;
         }
         if !L::any(ok) {
-            return (k, ok);
+            return ok;
         }
         // Two copies of the triangle loop, so that the usual one (every lane applies the
         // update) has no test per entry.
         if L::any(!ok) {
-            self.subtract(&ph, &k, |old, v| L::select(ok, v, old));
+            self.subtract(&ph, k, |old, v| L::select(ok, v, old));
         } else {
-            self.subtract(&ph, &k, |_, v| v);
+            self.subtract(&ph, k, |_, v| v);
         }
-        (k, ok)
+        ok
     }
 }
 

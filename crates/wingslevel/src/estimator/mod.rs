@@ -524,6 +524,7 @@ pub(crate) fn step_filters<L: Lane>(
     };
     let qd: [L; N] = std::array::from_fn(|i| L::from_fn(|l| ests[src(l)].qd[i]));
     cov.propagate(&jacobian, &qd, ests[0].dt, fp, fpf);
+    let mut k = [L::splat(0.0); N];
     for (slot, idx) in SLOTS.iter().enumerate() {
         let mut ms = [None::<Scalar>; LANES];
         for (l, e) in ests.iter_mut().enumerate() {
@@ -539,7 +540,7 @@ pub(crate) fn step_filters<L: Lane>(
         }
         let r = L::from_fn(|l| m_of(l).map_or(1.0, |m| m.r));
         let active = L::from_fn(|l| if m_of(l).is_some() { 1.0 } else { 0.0 }).gt(L::splat(0.0));
-        let (k, ok) = cov.update(&h[..idx.len()], r, active);
+        let ok = cov.update(&h[..idx.len()], r, active, &mut k);
         let ok = L::select(ok, L::splat(1.0), L::splat(0.0));
         for (l, e) in ests.iter_mut().enumerate() {
             if let (Some(m), true) = (ms[l], ok.lane(l) == 1.0) {
