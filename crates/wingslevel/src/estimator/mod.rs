@@ -512,17 +512,19 @@ pub(crate) fn step_filters<L: Lane>(
     for (l, e) in ests.iter_mut().enumerate() {
         jac[l] = Some(e.propagate_nominal(&ys[l].gyro, &ys[l].accel));
     }
-    let jac_of = |l: usize| jac[src(l)].as_ref().expect("propagated");
-    let lanes3 = |m: &dyn Fn(&Jacobian<f64>) -> &[[f64; 3]; 3]| -> [[L; 3]; 3] {
-        std::array::from_fn(|i| std::array::from_fn(|k| L::from_fn(|l| m(jac_of(l))[i][k])))
-    };
+    // Each lane's Jacobian and noise by reference, looked up once (a closure called per
+    // entry and lane, through `dyn` and the `Option`, cost ~500 instructions per
+    // aircraft-step).
+    let jacs: [&Jacobian<f64>; LANES] =
+        std::array::from_fn(|l| jac[src(l)].as_ref().expect("propagated"));
     let jacobian = Jacobian {
-        a_th: lanes3(&|j| &j.a_th),
-        r: lanes3(&|j| &j.r),
-        neg_w_x: lanes3(&|j| &j.neg_w_x),
-        neg_inv_tau: L::from_fn(|l| jac_of(l).neg_inv_tau),
+        a_th: lanes3(&jacs, |j| &j.a_th),
+        r: lanes3(&jacs, |j| &j.r),
+        neg_w_x: lanes3(&jacs, |j| &j.neg_w_x),
+        neg_inv_tau: L::from_fn(|l| jacs[l].neg_inv_tau),
     };
-    let qd: [L; N] = std::array::from_fn(|i| L::from_fn(|l| ests[src(l)].qd[i]));
+    let qds: [&Vn; LANES] = std::array::from_fn(|l| &ests[src(l)].qd);
+    let qd: [L; N] = std::array::from_fn(|i| L::from_fn(|l| qds[l][i]));
     cov.propagate(&jacobian, &qd, ests[0].dt, fp, fpf);
     let mut k = [L::splat(0.0); N];
     for (slot, idx) in SLOTS.iter().enumerate() {
@@ -551,6 +553,15 @@ pub(crate) fn step_filters<L: Lane>(
     for (l, e) in ests.iter_mut().enumerate() {
         e.finish_step(ys[l]);
     }
+}
+
+/// The 3 x 3 block `m` of the Jacobians `jacs` in lanes (lane `l` that of `jacs[l]`).
+#[inline(always)]
+fn lanes3<L: Lane>(
+    jacs: &[&Jacobian<f64>; LANES],
+    m: impl Fn(&Jacobian<f64>) -> &[[f64; 3]; 3],
+) -> [[L; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|k| L::from_fn(|l| m(jacs[l])[i][k])))
 }
 
 /// The propagation's scratch of [`step_group_held`] (about 16 KB, kept per thread rather
