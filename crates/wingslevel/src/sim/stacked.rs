@@ -383,7 +383,7 @@ impl<'a> Spare<'a> {
 mod tests {
     use super::*;
     use crate::autopilot::AutopilotConfig;
-    use crate::guidance::plans::{Circle, Direction, Rectangle};
+    use crate::guidance::plans::Circle;
     use crate::sensors::SensorSuite;
     use crate::state;
     use crate::stop::NEVER;
@@ -485,22 +485,14 @@ mod tests {
         assert_eq!(offsets[6] - offsets[5], 14);
     }
 
-    /// Flights on sensors (repeating rectangles: no plan end, even when asked to stop at
-    /// it) stack their estimated columns too, bit for bit those of their own runs.
+    /// Flights on sensors (endless circles: no plan end, even when asked to stop at it)
+    /// stack their estimated columns too, bit for bit those of their own runs.
     #[test]
     fn flights_on_sensors_stack_their_estimates() {
         let make = || -> Vec<Simulator> {
             (0..5)
                 .map(|i: u64| {
-                    let plan = Rectangle {
-                        repeat: true,
-                        direction: Direction::Clockwise,
-                        ..Default::default()
-                    }
-                    .plan()
-                    .unwrap();
-                    let mut s =
-                        designed_sim(0.01, AutopilotConfig::ratc(), &plan, light_gusts(i), i);
+                    let mut s = circle(0.01, None, true, i);
                     let suite = if i % 2 == 0 { "vn200" } else { "hobby" };
                     s.set_sensors(SensorSuite::preset(suite).unwrap()).unwrap();
                     s
