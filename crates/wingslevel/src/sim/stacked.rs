@@ -1,5 +1,5 @@
 //! A batch whose flights record straight into one stacked [`History`]
-//! ([`run_batch_stacked`]), each into its own rows ([`HistoryRows`]).
+//! ([`run_batch_stacked`]), each into its own block of rows (`HistoryRows`).
 //!
 //! When every flight of a batch is sure to fly its whole duration (no plan end can stop it
 //! early), the number of samples each records is known before it starts: one per
@@ -61,8 +61,9 @@ pub fn planned_rows(
 /// history ([`StackedRun`]; see the module), when [`planned_rows`] knows every flight's
 /// samples ahead; `None` (nothing flown) when it does not. The flights are flown exactly
 /// as by `run_batch_stoppable` (the same groups, the same bits); the error is the first
-/// failure in the order of `sims`, and a history too large for the memory is refused
-/// before any flight starts ([`Error::Memory`] naming `record_every`).
+/// failure in the order of `sims`. A stacked history too large is refused before any
+/// flight starts ([`Error::Memory`]): naming `duration` above [`MAX_HISTORY_BYTES`], and
+/// `record_every` when the memory cannot be had.
 pub fn run_batch_stacked(
     sims: &mut [&mut Simulator],
     duration: f64,
@@ -96,8 +97,9 @@ fn fly_stacked(
     let mut offsets = Vec::with_capacity(rows.len() + 1);
     offsets.push(0usize);
     for r in rows {
-        let last = *offsets.last().expect("one offset");
-        offsets.push(last + r);
+        // Saturating: a total beyond `usize` is refused below as too large.
+        let last: usize = *offsets.last().expect("one offset");
+        offsets.push(last.saturating_add(*r));
     }
     let total = *offsets.last().expect("one offset");
     let per_sample = SAMPLE_BYTES + if sensors { EST_SAMPLE_BYTES } else { 0 };
