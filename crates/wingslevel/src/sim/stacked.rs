@@ -571,12 +571,15 @@ mod tests {
         assert_eq!(err, own);
         assert!(err.to_string().contains("non-finite"), "{err}");
 
+        // At 1e300 s each flight's samples saturate at usize::MAX, and so does their sum.
         let mut sims = vec![circle(0.01, None, false, 0); 3];
-        let err = stacked(&mut sims, 1e12, false, 1).unwrap().unwrap_err();
-        assert!(
-            matches!(&err, Error::Memory { name, .. } if name == "duration"),
-            "{err}"
-        );
-        assert_eq!(sims[0].time(), 0.0, "refused before flying");
+        for duration in [1e12, 1e300] {
+            let err = stacked(&mut sims, duration, false, 1).unwrap().unwrap_err();
+            assert!(
+                matches!(&err, Error::Memory { name, .. } if name == "duration"),
+                "{err}"
+            );
+            assert_eq!(sims[0].time(), 0.0, "refused before flying");
+        }
     }
 }
