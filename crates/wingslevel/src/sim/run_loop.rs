@@ -86,13 +86,21 @@ pub(super) struct RunLoop<'a> {
     k: usize,
     record_every: usize,
     stop_at_plan_end: bool,
-    h: History,
-    /// Where the samples go instead of `h`: this run's rows of a batch's stacked history.
-    rows: Option<HistoryRows<'a>>,
-    /// Maps the reserved history in ahead of the recording (a long run's only).
+    /// Where the samples go.
+    recording: Recording<'a>,
+    /// Maps the reserved history in ahead of the recording (only a long run's history of
+    /// its own).
     prefault: Prefault,
     end: RunEnd,
     stop: &'a StopFlag,
+}
+
+/// Where a run's samples go.
+enum Recording<'a> {
+    /// A history of its own, reserved when the run starts and grown if it must be.
+    Own(History),
+    /// Its block of rows in a batch's stacked history ([`super::stacked`]).
+    Rows(HistoryRows<'a>),
 }
 
 impl<'a> RunLoop<'a> {
@@ -183,8 +191,7 @@ impl<'a> RunLoop<'a> {
             } else {
                 Prefault::default()
             },
-            h,
-            rows: None,
+            recording: Recording::Own(h),
             end: RunEnd::Duration,
             stop,
         }
@@ -205,8 +212,7 @@ impl<'a> RunLoop<'a> {
             k: 0,
             record_every,
             stop_at_plan_end,
-            h: History::default(),
-            rows: Some(rows),
+            recording: Recording::Rows(rows),
             prefault: Prefault::default(),
             end: RunEnd::Duration,
             stop,
@@ -216,22 +222,25 @@ impl<'a> RunLoop<'a> {
     /// Record `rec`, growing the history if full; an error naming `record_every` if the
     /// memory for it cannot be had.
     pub(super) fn record(&mut self, rec: &StepRecord) -> Result<()> {
-        if let Some(rows) = &mut self.rows {
-            rows.push(rec);
-            return Ok(());
-        }
-        if self.h.t.len() == self.h.t.capacity() && !self.grow() {
+        let h = match &mut self.recording {
+            Recording::Rows(rows) => {
+                rows.push(rec);
+                return Ok(());
+            }
+            Recording::Own(h) => h,
+        };
+        if h.t.len() == h.t.capacity() && !grow(&mut self.prefault, h) {
             return Err(Error::memory(
                 "record_every",
                 self.record_every,
                 &format!(
                     "a recording that fits in memory: {} samples are kept and no more fit; \
                      raise `record_every` or shorten `duration`",
-                    self.h.len()
+                    h.len()
                 ),
             ));
         }
-        self.h.push(rec);
+        h.push(rec);
         Ok(())
     }
 
@@ -274,16 +283,22 @@ impl<'a> RunLoop<'a> {
         Ok(false)
     }
 
-    /// Grow the history ([`History::try_grow`]) once the helper mapping it in has stopped
-    /// (growing reallocates).
-    #[cold]
-    fn grow(&mut self) -> bool {
-        self.prefault.stop();
-        self.h.try_grow()
-    }
-
+    /// The run's history (empty when it recorded into a batch's stacked history) and how
+    /// it ended.
     pub(super) fn finish(mut self) -> (History, RunEnd) {
         self.prefault.stop();
-        (self.h, self.end)
+        let h = match self.recording {
+            Recording::Own(h) => h,
+            Recording::Rows(_) => History::default(),
+        };
+        (h, self.end)
     }
+}
+
+/// Grow the history `h` ([`History::try_grow`]) once `prefault`, the helper mapping it in,
+/// has stopped (growing reallocates).
+#[cold]
+fn grow(prefault: &mut Prefault, h: &mut History) -> bool {
+    prefault.stop();
+    h.try_grow()
 }
