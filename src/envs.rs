@@ -14,8 +14,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use pyo3::{IntoPyObjectExt, intern};
 use wingslevel::env::{
-    EnvConfig, FAILURE_NAMES, Info, NOISE_DIM, OBS_DIM, OBS_NAMES, OPTION_NAMES, Outcome,
-    ResetParams, SurveyEnv, TaskOptions, step_many,
+    CHUNK, EnvBatch, EnvConfig, FAILURE_NAMES, Info, NOISE_DIM, OBS_DIM, OBS_NAMES, OPTION_NAMES,
+    Outcome, ResetParams, SurveyEnv, TaskOptions,
 };
 use wingslevel::guidance::Follower;
 use wingslevel::sim::Simulator;
@@ -299,7 +299,8 @@ fn build(
 /// results bit-identical to stepping the copies one by one.
 #[pyclass(name = "SurveyEnvBatch", module = "wingslevel._core")]
 pub struct PySurveyEnvBatch {
-    envs: Vec<SurveyEnv>,
+    /// The environments, their groups' autopilot laws held in lanes between steps.
+    batch: EnvBatch,
     out: Vec<Outcome>,
     resets: Vec<Option<ResetParams>>,
     /// A step was stopped by Ctrl-C part way: some environments stepped, others not, so
@@ -385,6 +386,7 @@ impl PySurveyEnvBatch {
         }
         // Refuse what cannot fit instead of aborting the process on a failed allocation.
         let per_env = std::mem::size_of::<SurveyEnv>()
+            + EnvBatch::LANE_BYTES_PER_ENV
             + std::mem::size_of::<Outcome>()
             + std::mem::size_of::<Option<ResetParams>>()
             + std::mem::size_of_val(template.inner.simulator().manager().segments());
@@ -411,7 +413,7 @@ impl PySurveyEnvBatch {
         out.resize(num_envs, Outcome::default());
         resets.resize(num_envs, None);
         Ok(PySurveyEnvBatch {
-            envs,
+            batch: EnvBatch::new(envs).map_err(BindError)?,
             out,
             resets,
             interrupted: false,
@@ -427,7 +429,7 @@ impl PySurveyEnvBatch {
         gust_seeds: Vec<u64>,
         noise: PyArrayLike2<'py, f64, AllowTypeChange>,
     ) -> PyResult<BatchResult<'py>> {
-        let n = self.envs.len();
+        let n = self.batch.len();
         if gust_seeds.len() != n {
             return Err(ParameterError::new_err(format!(
                 "`gust_seeds` must have {n} values, got {}",
@@ -466,8 +468,8 @@ impl PySurveyEnvBatch {
                 "the vector environment needs a reset: its last step was interrupted part way",
             ));
         }
-        let n = self.envs.len();
-        let dim = self.envs[0].action_dim();
+        let n = self.batch.len();
+        let dim = self.batch.action_dim();
         let k = reset_index.len();
         if gust_seeds.len() != k {
             return Err(ParameterError::new_err(format!(
@@ -517,18 +519,18 @@ impl PySurveyEnvBatch {
     /// Number of environments.
     #[getter]
     fn num_envs(&self) -> usize {
-        self.envs.len()
+        self.batch.len()
     }
 
     /// Current 13-value states, shape (N, 13).
     #[getter]
     fn states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let v: Vec<f64> = self
-            .envs
-            .iter()
-            .flat_map(|e| e.state().iter().copied())
+            .batch
+            .states()
+            .flat_map(|x| x.iter().copied())
             .collect();
-        PyArray1::from_vec(py, v).reshape([self.envs.len(), 13])
+        PyArray1::from_vec(py, v).reshape([self.batch.len(), 13])
     }
 }
 
@@ -546,40 +548,44 @@ impl PySurveyEnvBatch {
     /// with `watch_signals`, those of at least [`crate::detach::SHORT_STEPS`] closed-loop
     /// steps also watch for Ctrl-C ([`crate::detach::detach`]), looking at the stop flag
     /// every [`STOP_EVERY_STEPS`] closed-loop steps. Environments never interact, so stepping
-    /// them in blocks is bit-identical to one [`step_many`] over all, and a failed reset is
+    /// them in blocks is bit-identical to one [`EnvBatch::step`] over all, and a failed reset is
     /// still the first error in index order.
     fn run(&mut self, py: Python<'_>, acts: &[f64], watch_signals: bool) -> PyResult<()> {
-        let dim = self.envs[0].action_dim();
+        let n = self.batch.len();
+        let dim = self.batch.action_dim();
+        let decimation = self.batch.config().map_or(1, |c| c.decimation.max(1));
         let zeros;
         let acts = if acts.is_empty() {
-            zeros = vec![0.0; self.envs.len() * dim];
+            zeros = vec![0.0; n * dim];
             &zeros[..]
         } else {
             acts
         };
-        let steps = (self.envs.len() * self.envs[0].config().decimation) as f64;
-        let (envs, resets, out) = (&mut self.envs, &self.resets, &mut self.out);
+        let steps = (n * decimation) as f64;
+        let (batch, resets, out) = (&mut self.batch, &self.resets, &mut self.out);
         let stopped = std::sync::atomic::AtomicBool::new(false);
-        let block = (STOP_EVERY_STEPS / envs[0].config().decimation.max(1)).max(64);
-        let r = if envs.len() < 64 {
-            step_many(envs, acts, resets, out).map_err(|e| BindError(e).into())
+        // Blocks start at multiples of `CHUNK`, as `EnvBatch::step` asks.
+        let block = (STOP_EVERY_STEPS / decimation)
+            .max(64)
+            .next_multiple_of(CHUNK);
+        let r = if n < 64 {
+            batch
+                .step(0, acts, resets, out)
+                .map_err(|e| BindError(e).into())
         } else if !watch_signals {
-            py.detach(|| step_many(envs, acts, resets, out))
+            py.detach(|| batch.step(0, acts, resets, out))
                 .map_err(|e| BindError(e).into())
         } else {
             crate::detach::detach(py, steps, |stop| {
                 let mut first = Ok(());
-                let blocks = envs
-                    .chunks_mut(block)
-                    .zip(out.chunks_mut(block))
-                    .zip(resets.chunks(block));
-                for (k, ((es, os), rs)) in blocks.enumerate() {
+                for (k, (os, rs)) in out.chunks_mut(block).zip(resets.chunks(block)).enumerate() {
                     if stop.requested() {
                         stopped.store(true, std::sync::atomic::Ordering::Relaxed);
                         return Err(wingslevel::Error::Interrupted);
                     }
-                    let i0 = k * block * dim;
-                    let r = step_many(es, &acts[i0..i0 + es.len() * dim], rs, os);
+                    let i0 = k * block;
+                    let acts = &acts[i0 * dim..(i0 + os.len()) * dim];
+                    let r = batch.step(i0, acts, rs, os);
                     if first.is_ok() {
                         first = r;
                     }

@@ -1,6 +1,7 @@
 //! Reinforcement-learning environment core: the `ImageSurvey` task (fly a plan so that a
 //! belly camera's image centre stays on the desired track) as observation, reward,
-//! termination and action mapping on top of [`Simulator`](crate::sim::Simulator), and a batched [`step_many`].
+//! termination and action mapping on top of [`Simulator`](crate::sim::Simulator), and a batch
+//! stepped in parallel ([`EnvBatch`]).
 //!
 //! Pure Rust; the Python binding (`wingslevel.envs`) only converts arrays. Random numbers
 //! (gust seed, initial perturbations) are drawn by the caller and passed in as
@@ -36,7 +37,7 @@
 //!
 //! Files: [`options`] (settings, reset draws), [`action`] (action modes and mapping),
 //! [`observation`] (entries, bounds, failures, outcomes), [`survey`] (one environment),
-//! [`batch`] (many in parallel).
+//! [`batch`] (many in parallel, their laws held in lanes between steps).
 
 pub mod action;
 pub mod batch;
@@ -47,7 +48,7 @@ pub mod survey;
 mod tests;
 
 pub use action::ActionMode;
-pub use batch::{CHUNK, step_many};
+pub use batch::{CHUNK, EnvBatch};
 pub use observation::{
     ALT_BOUND, CURV_BOUND, FAILURE_NAMES, Failure, Info, OBS_DIM, OBS_NAMES, Outcome, RATE_BOUND,
     VA_BOUND,

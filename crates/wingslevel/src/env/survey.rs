@@ -184,8 +184,11 @@ impl SurveyEnv {
     /// One agent step: `action` (`action_dim()` values, each clipped to [-1, 1]; NaN is
     /// read as 0) held for `decimation` physics steps.
     pub fn step(&mut self, action: &[f64]) -> Outcome {
-        let [o, ..] = step_group(&mut [self], &[action]);
-        o
+        // A group of one steps without lanes, so it holds nothing afterwards.
+        let mut held = HeldLanes::default();
+        let [o, ..] = step_group(std::slice::from_mut(self), &[Some(action)], &mut held);
+        debug_assert!(held.is_empty());
+        o.expect("the environment was given an action")
     }
 
     /// The action clipped to [-1, 1] (NaN read as 0), padded with zeros, and its mean
@@ -313,15 +316,26 @@ impl SurveyEnv {
     }
 }
 
-/// One agent step of each environment `envs[k]` (at most [`LANES`]) with `actions[k]`:
-/// the action held for `decimation` closed-loop steps, made together by the one
-/// closed-loop step over a group ([`crate::sim::group::step_group`]); an environment stops
-/// early when its plan ends or its flight diverges. Outcome `k` is bit-identical to that
-/// environment stepped alone ([`SurveyEnv::step`] is this with one environment).
+/// One agent step of each environment `envs[k]` (at most [`LANES`]) given an action
+/// (`actions[k]`; `None`: it does not step, and has no outcome), the action held for
+/// `decimation` closed-loop steps, made together by the one closed-loop step over a group
+/// ([`crate::sim::group::step_group`]); an environment stops early when its plan ends or
+/// its flight diverges. Outcome `k` is bit-identical to that environment stepped alone
+/// ([`SurveyEnv::step`] is this with one environment).
+///
+/// The autopilots' laws of the environments that step are left in lanes in `held` (the
+/// group's simulators in the order of `envs`), so that the next call on the same `envs`
+/// need not gather them again: [`release`] must be called with the same `envs` before
+/// anything reads or changes their autopilots (a reset does).
 ///
 /// # Panics
-/// If more than [`LANES`] environments are given, or not one action per environment.
-pub fn step_group(envs: &mut [&mut SurveyEnv], actions: &[&[f64]]) -> [Outcome; LANES] {
+/// If more than [`LANES`] environments are given, or not one entry of `actions` per
+/// environment.
+pub(super) fn step_group(
+    envs: &mut [SurveyEnv],
+    actions: &[Option<&[f64]>],
+    held: &mut HeldLanes,
+) -> [Option<Outcome>; LANES] {
     let n = envs.len();
     assert!(n <= LANES && actions.len() == n);
     let mut clipped = [([0.0f64; 4], 0.0f64); LANES];
@@ -330,7 +344,8 @@ pub fn step_group(envs: &mut [&mut SurveyEnv], actions: &[&[f64]]) -> [Outcome; 
     let mut surfaces = [[0.0f64; 2]; LANES];
     let mut diverged = [false; LANES];
     for (k, e) in envs.iter().enumerate() {
-        clipped[k] = e.clip_action(actions[k]);
+        let Some(action) = actions[k] else { continue };
+        clipped[k] = e.clip_action(action);
         cfg[k] = Some((
             e.cfg.action_mode,
             e.limits,
@@ -350,12 +365,8 @@ pub fn step_group(envs: &mut [&mut SurveyEnv], actions: &[&[f64]]) -> [Outcome; 
         }
     });
     let decimation = cfg.iter().flatten().map(|c| c.3).max().unwrap_or(0);
-    {
-        let mut sims: Vec<&mut Simulator> = envs.iter_mut().map(|e| &mut e.sim).collect();
-        let share_lanes = same_aircraft(&sims);
-        // The autopilots' laws (and any filters) held in lanes over the sub-steps, released
-        // at the end.
-        let mut held = HeldLanes::default();
+    with_simulators(envs, |sims| {
+        let share_lanes = same_aircraft(sims);
         for sub in 0..decimation {
             let mut active = [0usize; LANES];
             let mut overrides: [InputOverride; LANES] = [None; LANES];
@@ -372,11 +383,11 @@ pub fn step_group(envs: &mut [&mut SurveyEnv], actions: &[&[f64]]) -> [Outcome; 
                 break;
             }
             let results = step_simulators(
-                &mut sims,
+                sims,
                 &active[..n_active],
                 &overrides[..n_active],
                 share_lanes,
-                &mut held,
+                held,
             );
             // By reference: moving the array into an iterator copies it.
             for (ended, &k) in results.iter().zip(&active[..n_active]) {
@@ -400,13 +411,35 @@ pub fn step_group(envs: &mut [&mut SurveyEnv], actions: &[&[f64]]) -> [Outcome; 
                 }
             }
         }
-        held.release(&mut sims);
-    }
-    let mut out = [Outcome::default(); LANES];
+    });
+    let mut out = [None; LANES];
     for (k, e) in envs.iter_mut().enumerate() {
-        e.surfaces = surfaces[k];
-        e.diverged = diverged[k];
-        out[k] = e.finish_step(clipped[k].1);
+        if cfg[k].is_some() {
+            e.surfaces = surfaces[k];
+            e.diverged = diverged[k];
+            out[k] = Some(e.finish_step(clipped[k].1));
+        }
     }
     out
+}
+
+/// Write the autopilots' laws that `held` holds back into the environments `envs` (the
+/// slice [`step_group`] was given) and hold nothing.
+pub(super) fn release(envs: &mut [SurveyEnv], held: &mut HeldLanes) {
+    if !held.is_empty() {
+        with_simulators(envs, |sims| held.release(sims));
+    }
+}
+
+/// `f` of the environments' simulators, in their order (a group of [`LANES`] without an
+/// allocation).
+fn with_simulators<R>(envs: &mut [SurveyEnv], f: impl FnOnce(&mut [&mut Simulator]) -> R) -> R {
+    const { assert!(LANES == 4, "the pattern below names four environments") };
+    match envs {
+        [a, b, c, d] => f(&mut [&mut a.sim, &mut b.sim, &mut c.sim, &mut d.sim]),
+        _ => {
+            let mut sims: Vec<&mut Simulator> = envs.iter_mut().map(|e| &mut e.sim).collect();
+            f(&mut sims)
+        }
+    }
 }

@@ -1,5 +1,5 @@
-//! The environment's unit tests: batch against one by one on any thread count, bounds,
-//! option errors.
+//! The environment's unit tests: a batch (its laws held in lanes between steps) against
+//! one by one on any thread count, bounds, option errors.
 
 use super::*;
 use crate::autopilot::AutopilotConfig;
@@ -29,7 +29,7 @@ fn reset_params(i: usize) -> ResetParams {
 }
 
 #[test]
-fn step_many_is_bit_identical_to_one_by_one_for_any_thread_count() {
+fn a_batch_is_bit_identical_to_one_by_one_for_any_thread_count_and_cut() {
     for mode in [ActionMode::Lateral, ActionMode::All, ActionMode::Assisted] {
         let n = 3 * CHUNK + 5;
         let dim = mode.dim();
@@ -57,7 +57,7 @@ fn step_many_is_bit_identical_to_one_by_one_for_any_thread_count() {
         assert!(want.iter().flatten().any(|o| o.terminated || o.truncated));
         for threads in [1, 2, 3] {
             let pool = thread_pool(threads);
-            let mut envs: Vec<SurveyEnv> = (0..n).map(|_| base.clone()).collect();
+            let mut batch = EnvBatch::new((0..n).map(|_| base.clone()).collect()).unwrap();
             let mut out = vec![Outcome::default(); n];
             let mut done = vec![true; n];
             for (k, row) in want.iter().enumerate() {
@@ -67,8 +67,18 @@ fn step_many_is_bit_identical_to_one_by_one_for_any_thread_count() {
                 let resets: Vec<Option<ResetParams>> = (0..n)
                     .map(|i| done[i].then(|| reset_params(i + k)))
                     .collect();
-                pool.install(|| step_many(&mut envs, &acts, &resets, &mut out))
-                    .unwrap();
+                // Every third step in two calls (the second from a later chunk), so that
+                // the groups' lanes are kept across calls that cover other ranges.
+                pool.install(|| {
+                    if k % 3 == 1 {
+                        let (lo, hi) = out.split_at_mut(CHUNK);
+                        batch.step(0, &acts[..CHUNK * dim], &resets[..CHUNK], lo)?;
+                        batch.step(CHUNK, &acts[CHUNK * dim..], &resets[CHUNK..], hi)
+                    } else {
+                        batch.step(0, &acts, &resets, &mut out)
+                    }
+                })
+                .unwrap();
                 for (i, o) in out.iter().enumerate() {
                     let w = &row[i];
                     let same = o
@@ -83,6 +93,11 @@ fn step_many_is_bit_identical_to_one_by_one_for_any_thread_count() {
                     assert!(same, "mode {mode:?}, threads {threads}, step {k}, env {i}");
                     done[i] = o.terminated || o.truncated;
                 }
+            }
+            // The laws held in lanes after the last step are written back on the way out.
+            for (i, (e, r)) in batch.into_envs().iter().zip(&refs).enumerate() {
+                let law = |e: &SurveyEnv| format!("{:?}", e.simulator().autopilot().law());
+                assert_eq!(law(e), law(r), "mode {mode:?}, threads {threads}, env {i}");
             }
         }
     }

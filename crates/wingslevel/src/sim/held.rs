@@ -8,8 +8,10 @@ use super::simulator::Simulator;
 /// next, for steps with the same simulators: the autopilots' laws (`LawLanes`) and the
 /// error-state filters' covariances (`FilterLanes`). While held, those parts of the
 /// simulators are stale: [`HeldLanes::release`] writes them back, and must be called
-/// before anything reads or changes the simulators' autopilots or filters, and at the end.
-/// Holds nothing by default.
+/// before anything reads or changes the simulators' autopilots or filters, and at the end
+/// (the group runs release at their end; [`crate::env::EnvBatch`] keeps its groups' lanes
+/// across agent steps and releases a group before it resets, and all of them before it
+/// hands its environments out). Holds nothing by default.
 #[derive(Debug, Default)]
 pub struct HeldLanes {
     pub(super) laws: LawLanes,
@@ -17,6 +19,12 @@ pub struct HeldLanes {
 }
 
 impl HeldLanes {
+    /// Whether nothing is held.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        !self.laws.holds() && !self.filters.holds()
+    }
+
     /// Write everything held back into the simulators (`sims`: the slice the group's
     /// steps were given) and hold nothing.
     #[inline]
