@@ -170,9 +170,10 @@ fn step_chunk(
     dim: usize,
 ) -> Result<()> {
     let mut first = Ok(());
-    // Each call streams every environment through the cache: load the next group's while
-    // this one computes (a hint only, see `prefetch`).
+    // Each call streams every environment, and every group's lanes, through the cache:
+    // load the next group's while this one computes (a hint only, see `prefetch`).
     let (ahead, len) = (es.as_ptr(), es.len());
+    let lanes_ahead = hs.as_ptr();
     let groups = es
         .chunks_mut(LANES)
         .zip(hs.iter_mut())
@@ -181,6 +182,7 @@ fn step_chunk(
         let j0 = g * LANES;
         if j0 + LANES < len {
             prefetch(ahead.wrapping_add(j0 + LANES), LANES.min(len - j0 - LANES));
+            prefetch(lanes_ahead.wrapping_add(g + 1), 1);
         }
         let rows = row0 + j0..row0 + j0 + group.len();
         if resets[rows.clone()].iter().any(Option::is_some) {
