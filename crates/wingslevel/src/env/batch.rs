@@ -128,34 +128,20 @@ impl EnvBatch {
         assert_eq!(resets.len(), n, "one reset entry per environment");
         let envs = &mut self.envs[first..first + n];
         let held = &mut self.held[first / LANES..(first + n).div_ceil(LANES)];
-        let body = |(k, ((es, hs), os)): (usize, Chunk<'_>)| -> Result<()> {
-            step_chunk(es, hs, os, k * CHUNK, actions, resets, dim)
-        };
-        let chunks = |envs: &mut [SurveyEnv]| envs.len().div_ceil(CHUNK);
-        let results: Vec<Result<()>> = if chunks(envs) <= 1 {
-            envs.chunks_mut(CHUNK)
-                .zip(held.chunks_mut(CHUNK / LANES))
-                .zip(out.chunks_mut(CHUNK))
-                .enumerate()
-                .map(body)
-                .collect()
-        } else {
-            envs.par_chunks_mut(CHUNK)
-                .zip(held.par_chunks_mut(CHUNK / LANES))
-                .zip(out.par_chunks_mut(CHUNK))
-                .enumerate()
-                .map(body)
-                .collect()
-        };
+        if n <= CHUNK {
+            // One chunk: on this thread.
+            return step_chunk(envs, held, out, 0, actions, resets, dim);
+        }
+        let results: Vec<Result<()>> = envs
+            .par_chunks_mut(CHUNK)
+            .zip(held.par_chunks_mut(CHUNK / LANES))
+            .zip(out.par_chunks_mut(CHUNK))
+            .enumerate()
+            .map(|(k, ((es, hs), os))| step_chunk(es, hs, os, k * CHUNK, actions, resets, dim))
+            .collect();
         results.into_iter().collect()
     }
 }
-
-/// The environments, their groups' lanes and their outcomes of one rayon task.
-type Chunk<'a> = (
-    (&'a mut [SurveyEnv], &'a mut [HeldLanes]),
-    &'a mut [Outcome],
-);
 
 /// One chunk of [`EnvBatch::step`]: its environments `es` (from row `row0` of the call's
 /// slices), group by group with the groups' lanes `hs`: the group's resets first (its
