@@ -289,10 +289,9 @@ fn build(
         Some(w) => w.inner.clone(),
         None => WindModel::calm(),
     };
-    let steady = w.steady_ned;
     let manager = plan.feasible_manager(autopilot.inner.config.phi_max, aircraft.inner.air.g)?;
     let sim = Simulator::new(dynm, ap, manager, follower, w, 0)?;
-    Ok(SurveyEnv::new(sim, follower, steady, cfg)?)
+    Ok(SurveyEnv::new(sim, cfg)?)
 }
 
 /// Many copies of one `SurveyEnvCore` stepped in parallel (rayon, interpreter released);

@@ -18,12 +18,10 @@
 mod simulators;
 mod support;
 
-use nalgebra::Vector3;
 use simulators::{circle_plan, sim};
 use support::{count_arg, median, ns_per_step, pool};
 use wingslevel::autopilot::AutopilotConfig;
 use wingslevel::env::{ActionMode, EnvBatch, EnvConfig, Outcome, SurveyEnv};
-use wingslevel::guidance::Follower;
 use wingslevel::sim::run_batch;
 use wingslevel::wind::WindModel;
 
@@ -41,7 +39,7 @@ fn envs(n: usize) -> Vec<SurveyEnv> {
         action_mode: ActionMode::Assisted,
         ..EnvConfig::default()
     };
-    let e = SurveyEnv::new(s, Follower::default(), Vector3::zeros(), cfg).unwrap();
+    let e = SurveyEnv::new(s, cfg).unwrap();
     vec![e; n]
 }
 

@@ -8,7 +8,7 @@ use super::observation::{
 use super::options::{EnvConfig, NOISE_DIM, ResetParams};
 use crate::autopilot::Measured;
 use crate::error::{Error, Result};
-use crate::guidance::{Follower, Path, SegmentKind, lateral_error};
+use crate::guidance::{Path, SegmentKind};
 use crate::image::{Convention, image_error};
 use crate::lane::LANES;
 use crate::sim::group::{HeldLanes, InputOverride, same_aircraft, step_group as step_simulators};
@@ -21,8 +21,6 @@ use std::f64::consts::{FRAC_PI_2, PI};
 #[derive(Debug, Clone)]
 pub struct SurveyEnv {
     sim: Simulator,
-    follower: Follower,
-    steady_wind: Vector3<f64>,
     cfg: EnvConfig,
     limits: [f64; 3],
     low: [f32; OBS_DIM],
@@ -35,15 +33,10 @@ pub struct SurveyEnv {
 }
 
 impl SurveyEnv {
-    /// An environment around `sim` (built with `follower` and a wind whose steady part is
-    /// `steady_wind`, NED m/s: used for the air data of the first observation), reset with
-    /// gust seed 0 and no perturbation.
-    pub fn new(
-        sim: Simulator,
-        follower: Follower,
-        steady_wind: Vector3<f64>,
-        cfg: EnvConfig,
-    ) -> Result<Self> {
+    /// An environment around `sim` (the observation reads its follower, and the air data
+    /// of the first observation its steady wind), reset with gust seed 0 and no
+    /// perturbation.
+    pub fn new(sim: Simulator, cfg: EnvConfig) -> Result<Self> {
         cfg.validate()?;
         let p = sim.dynamics().params();
         let limits = [
@@ -86,8 +79,6 @@ impl SurveyEnv {
         low[18] = 0.0;
         let mut env = SurveyEnv {
             sim,
-            follower,
-            steady_wind,
             cfg,
             limits,
             low,
@@ -229,21 +220,20 @@ impl SurveyEnv {
     }
 
     /// Observation, info and failure of the current state.
-    fn observe(&self) -> ([f32; OBS_DIM], Info, Option<Failure>) {
-        let x = self.sim.state();
-        let cmd = self.sim.manager().command();
+    fn observe(&mut self) -> ([f32; OBS_DIM], Info, Option<Failure>) {
         let (phi, theta, chi, va, alpha, beta) = match self.sim.last() {
             Some(r) => (r.euler[0], r.euler[1], r.chi, r.va, r.alpha, r.beta),
             None => {
-                let air = self.sim.dynamics().air_data(x, &self.steady_wind);
+                let x = self.sim.state();
+                let air = self.sim.dynamics().air_data(x, self.sim.steady_wind());
                 let m = Measured::from_state(x, &air);
                 (m.phi, m.theta, m.chi, air.va, air.alpha, air.beta)
             }
         };
-        let pos = Vector3::new(x[state::PN], x[state::PE], x[state::PD]);
-        let chi_c = self.follower.course_command(&cmd, &pos, chi);
+        let (chi_c, e_lat) = self.sim.follower_now(chi);
+        let x = self.sim.state();
+        let cmd = self.sim.manager().command();
         let e_chi = wrap_pi(chi_c - chi);
-        let e_lat = lateral_error(&cmd.path, &pos);
         let h_err = -x[state::PD] - cmd.h_c;
         let e_img = image_error(e_lat, phi, self.cfg.agl_m, Convention::RightPositive);
         let curvature = match cmd.path {

@@ -17,7 +17,7 @@ fn env(mode: ActionMode) -> SurveyEnv {
         max_episode_s: 1.0,
         ..EnvConfig::default()
     };
-    SurveyEnv::new(sim, Follower::default(), west_wind(), cfg).unwrap()
+    SurveyEnv::new(sim, cfg).unwrap()
 }
 
 fn reset_params(i: usize) -> ResetParams {

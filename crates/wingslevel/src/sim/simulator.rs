@@ -17,6 +17,7 @@ use crate::sensors::{SensorConfig, SensorSuite};
 use crate::state::{self, Inputs, State};
 use crate::stop::{NEVER, StopFlag};
 use crate::wind::WindModel;
+use nalgebra::Vector3;
 use std::sync::Arc;
 
 /// A closed-loop simulation of one aircraft.
@@ -205,6 +206,33 @@ impl Simulator {
     /// The most recent step's record.
     pub fn last(&self) -> Option<&StepRecord> {
         self.last.as_ref()
+    }
+
+    /// The path follower's gains.
+    pub fn follower(&self) -> &Follower {
+        &self.follower
+    }
+
+    /// The steady part of the wind, NED m/s.
+    pub fn steady_wind(&self) -> &Vector3<f64> {
+        &self.wind.steady_ned
+    }
+
+    /// The path follower's course command (rad) for the manager's current command at the
+    /// current true position, flying course `chi`, and the right-positive lateral error
+    /// there (m): [`Follower::course_command`] and [`lateral_error`] bit for bit, with the
+    /// line's frame and the orbit's distance from the follower's cache (what an observer of
+    /// the flight, such as an environment, reads between steps).
+    ///
+    /// [`lateral_error`]: crate::guidance::lateral_error
+    pub fn follower_now(&mut self, chi: f64) -> (f64, f64) {
+        let cmd = self.manager.command();
+        let pos = Vector3::new(self.x[state::PN], self.x[state::PE], self.x[state::PD]);
+        // The orbit distance is kept for the command only when the next step's command
+        // also reads the true position (as `Simulator::end_step` keeps it).
+        let e_lat = self.guide.lateral_error(&cmd, &pos, self.sensing.is_none());
+        let chi_c = self.guide.course_command(&self.follower, &cmd, &pos, chi);
+        (chi_c, e_lat)
     }
     /// Replace the autopilot in flight; with `carry_states` it continues the controller
     /// states (integrators, washout, slew) of the one it replaces (see
