@@ -253,6 +253,22 @@ def test_loop_errors_name_the_loop_keyword() -> None:
         wl.autopilots.ratc(slew_rate_rad_s=-1)
 
 
+def test_autopilot_ranges_are_the_cores_and_name_the_keyword(ac: wl.Aircraft) -> None:
+    """The Python layer used to re-check the bank limit as (0, 85 deg] while the core
+    allows (0, 1.5) rad: one check now, the core's, in the user's keywords."""
+    spec = wl.autopilots.aotc(phi_max_rad=1.49)  # 85.4 deg: refused by the old re-check
+    wl.Simulator(ac, spec, wl.plans.circle(radius_m=300.0))
+    for bad in (1.5, 0.0, float("nan")):
+        with pytest.raises(wl.ParameterError, match=r"`phi_max_rad` = .*\(0, 1\.5\) rad"):
+            wl.autopilots.aotc(phi_max_rad=bad)
+    with pytest.raises(wl.ParameterError, match=r"`slew_tau_s` = -1.*>= 0 s"):
+        wl.autopilots.ratc(slew_rate_rad_s=0.3, slew_tau_s=-1.0)
+    with pytest.raises(wl.ParameterError, match=r"`slew_tau_s` = -1"):
+        wl.autopilots.ratc(slew_tau_s=-1.0)
+    with pytest.raises(wl.ParameterError, match=r"`w_chi` = 0\.5.*>= 1"):
+        wl.autopilots.aotc(w_chi=0.5)
+
+
 def test_explicit_gains_combine_with_roll_ki(ac: wl.Aircraft) -> None:
     """ratc(roll_ki=0.5, gains=...) used to drop roll_ki silently."""
     base = dict(wl.autopilots.ratc().gains(ac))

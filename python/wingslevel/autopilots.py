@@ -53,17 +53,17 @@ def blended(
         RATC heading-loop design (default 6 rad/s, 0.9).
     course_zeta, w_chi : float, optional
         AOTC course loop damping (default 1.0) and roll/course bandwidth separation
-        (default 10).
+        (default 10, at least 1).
     phi_max_rad : float, optional
-        Bank-command limit, rad (default 45 deg). ``phi_max_deg`` (degrees) is its
+        Bank-command limit, rad, in (0, 1.5) (default 45 deg). ``phi_max_deg`` (degrees) is its
         deprecated alias.
     aotc_rudder : {"yaw_damper", "sideslip_hold"}
         Rudder law of the AOTC share.
     slew_rate_rad_s : float, optional
-        Course-command rate limit, rad/s; ``None`` turns slewing off.
+        Course-command rate limit, rad/s, > 0; ``None`` turns slewing off.
         ``slew_rate_deg_s`` (deg/s) is its deprecated alias.
     slew_tau_s : float
-        Optional first-order attenuation of course steps, s (0 = off).
+        Optional first-order attenuation of course steps, s, >= 0 (0 = off).
     roll_ki : float
         Optional roll integral gain, delta_a per rad s (0 = a PD roll loop): Beard &
         McLain 2012's ``k_i_phi``, which trims out a steady rolling moment (in RATC, the
@@ -95,26 +95,7 @@ def blended(
     -------
     AutopilotSpec
     """
-    from wingslevel.errors import ParameterError
-
-    if slew_rate_rad_s is not None and not (
-        math.isfinite(slew_rate_rad_s) and slew_rate_rad_s > 0.0
-    ):
-        raise ParameterError(
-            f"invalid argument `slew_rate_rad_s` = {slew_rate_rad_s}: a course-command rate "
-            "limit > 0 rad/s (or None for no slewing)"
-        )
-    if phi_max_rad is not None and not (
-        math.isfinite(phi_max_rad) and 0.0 < phi_max_rad <= math.radians(85.0) * (1 + 1e-12)
-    ):
-        raise ParameterError(
-            f"invalid argument `phi_max_rad` = {phi_max_rad}: a bank limit in (0, 85 deg] "
-            f"= (0, {math.radians(85.0):.4f}] rad"
-        )
-    if not math.isfinite(slew_tau_s) or slew_tau_s < 0.0:
-        raise ParameterError(
-            f"invalid argument `slew_tau_s` = {slew_tau_s}: a time constant >= 0 s"
-        )
+    # The core checks every value (its errors name these keywords).
     return _core.autopilot_spec(
         float(kappa),
         roll_wn=roll_wn,

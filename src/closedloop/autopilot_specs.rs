@@ -44,6 +44,23 @@ fn renamed(e: Error, name: &str, what: &str) -> PyErr {
     }
 }
 
+/// A core argument error whose argument is named `core`, re-named `keyword` (the Python
+/// keyword that sets it); other errors as they are.
+fn keyword(e: Error, core: &str, keyword: &str) -> BindError {
+    BindError(match e {
+        Error::Argument {
+            name,
+            value,
+            expected,
+        } if name == core => Error::Argument {
+            name: keyword.to_string(),
+            value,
+            expected,
+        },
+        other => other,
+    })
+}
+
 /// The design targets of one loop (`{prefix}_wn`, `{prefix}_zeta`), errors naming them.
 fn loop_spec(
     prefix: &str,
@@ -104,8 +121,15 @@ pub fn autopilot_spec(
     if let Some(p) = phi_max_rad {
         cfg.phi_max = p;
     }
-    if let Some(r) = slew_rate {
-        cfg.slew = Some(SlewConfig::new(r, slew_tau).map_err(BindError)?);
+    // The core checks the values; its errors are re-named with the keywords.
+    match slew_rate {
+        Some(r) => {
+            let slew = SlewConfig::new(r, slew_tau)
+                .map_err(|e| keyword(e, "rate_max", "slew_rate_rad_s"))
+                .map_err(|e| keyword(e.0, "tau", "slew_tau_s"))?;
+            cfg.slew = Some(slew);
+        }
+        None => SlewConfig::check_tau(slew_tau).map_err(|e| keyword(e, "tau", "slew_tau_s"))?,
     }
     cfg.course_compensation = course_compensation;
     cfg.moment_compensation = moment_compensation;
@@ -117,15 +141,11 @@ pub fn autopilot_spec(
         spec.course_zeta = z;
     }
     if let Some(w) = w_chi {
-        if !(w.is_finite() && w >= 1.0) {
-            return Err(ParameterError::new_err(format!(
-                "`w_chi` must be a bandwidth separation >= 1, got {w}"
-            )));
-        }
         spec.w_chi = w;
     }
     let gains = gains.map(|d| gains_from_dict(&d)).transpose()?;
-    let inner = AutopilotSpec::new(cfg, spec, gains, roll_ki).map_err(BindError)?;
+    let inner = AutopilotSpec::new(cfg, spec, gains, roll_ki)
+        .map_err(|e| keyword(e, "phi_max", "phi_max_rad"))?;
     let name = name.unwrap_or_else(|| inner.default_name());
     let rudder = aotc_rudder.to_string();
     let gain_list: Option<Vec<(String, f64)>> = inner

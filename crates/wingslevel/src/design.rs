@@ -250,6 +250,31 @@ pub struct DesignSpec {
     pub airspeed: LoopSpec,
 }
 
+impl DesignSpec {
+    /// Refuse targets [`synthesize`] cannot design to, naming the field: a bandwidth
+    /// separation (`w_chi`, `w_h`) below 1 or not finite, or a loop (the given ones and the
+    /// course and altitude loops they imply) that [`LoopSpec::new`] refuses.
+    pub fn validate(&self) -> Result<()> {
+        for (name, w) in [("w_chi", self.w_chi), ("w_h", self.w_h)] {
+            if !(w.is_finite() && w >= 1.0) {
+                return Err(Error::argument(name, w, "a bandwidth separation >= 1"));
+            }
+        }
+        for l in [
+            self.roll,
+            self.heading,
+            self.sideslip,
+            self.pitch,
+            self.airspeed,
+        ] {
+            LoopSpec::new(l.omega_n, l.zeta)?;
+        }
+        LoopSpec::new(self.roll.omega_n / self.w_chi, self.course_zeta)?;
+        LoopSpec::new(self.pitch.omega_n / self.w_h, self.altitude_zeta)?;
+        Ok(())
+    }
+}
+
 impl Default for DesignSpec {
     /// Targets that fly the Aerosonde well at 25 m/s. A stiff roll loop (15 rad/s) keeps
     /// RATC's standing bank error small while the ailerons cancel `C_ell_beta beta` in a
@@ -330,20 +355,7 @@ pub struct GainSet {
 
 /// Synthesise every loop from `lin` (at airspeed `lin.va`, no wind so Vg = Va).
 pub fn synthesize(lin: &LinearModel, spec: &DesignSpec, g: f64) -> Result<GainSet> {
-    if !(spec.w_chi.is_finite() && spec.w_chi >= 1.0) {
-        return Err(Error::argument(
-            "w_chi",
-            spec.w_chi,
-            "a bandwidth separation >= 1",
-        ));
-    }
-    if !(spec.w_h.is_finite() && spec.w_h >= 1.0) {
-        return Err(Error::argument(
-            "w_h",
-            spec.w_h,
-            "a bandwidth separation >= 1",
-        ));
-    }
+    spec.validate()?;
     let course_spec = LoopSpec::new(spec.roll.omega_n / spec.w_chi, spec.course_zeta)?;
     let (pitch, k_theta_dc) = pitch_gains(lin.a_theta1, lin.a_theta2, lin.a_theta3, spec.pitch)?;
     let alt_spec = LoopSpec::new(spec.pitch.omega_n / spec.w_h, spec.altitude_zeta)?;

@@ -23,10 +23,17 @@ impl SlewConfig {
         if !(rate_max.is_finite() && rate_max > 0.0) {
             return Err(Error::argument("rate_max", rate_max, "a rate > 0 rad/s"));
         }
+        Self::check_tau(tau)?;
+        Ok(SlewConfig { rate_max, tau })
+    }
+
+    /// Refuse a smoothing time constant `tau` that is not finite and >= 0 s (as
+    /// [`SlewConfig::new`] does).
+    pub fn check_tau(tau: f64) -> Result<()> {
         if !(tau.is_finite() && tau >= 0.0) {
             return Err(Error::argument("tau", tau, "a time constant >= 0 s"));
         }
-        Ok(SlewConfig { rate_max, tau })
+        Ok(())
     }
 }
 

@@ -52,6 +52,7 @@ impl AutopilotSpec {
         roll_ki: f64,
     ) -> Result<Self> {
         config.validate()?;
+        design.validate()?;
         if !roll_ki.is_finite() {
             return Err(Error::argument("roll_ki", roll_ki, "a finite gain"));
         }
@@ -215,5 +216,28 @@ mod tests {
                 .to_string()
                 .contains("aotc_rudder")
         );
+    }
+
+    /// A specification is checked when it is made, not when it is first designed: design
+    /// targets `synthesize` would refuse are refused by name here too.
+    #[test]
+    fn design_targets_are_checked_when_the_spec_is_made() {
+        let cfg = AutopilotConfig::aotc();
+        let mut d = DesignSpec::default();
+        d.w_chi = 0.5;
+        let e = AutopilotSpec::new(cfg, d, None, 0.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`w_chi` = 0.5"), "{e}");
+        let mut d = DesignSpec::default();
+        d.altitude_zeta = -1.0;
+        let e = AutopilotSpec::new(cfg, d, None, 0.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`zeta` = -1"), "{e}");
+        let mut d = DesignSpec::default();
+        d.w_h = f64::NAN;
+        assert!(AutopilotSpec::new(cfg, d, None, 0.0).is_err());
+        assert!(DesignSpec::default().validate().is_ok());
     }
 }
