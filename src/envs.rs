@@ -272,6 +272,11 @@ impl PySurveyEnv {
     fn obs_names() -> Vec<&'static str> {
         OBS_NAMES.to_vec()
     }
+    /// Failure names by code (code 0, "": no failure).
+    #[staticmethod]
+    fn failure_names() -> Vec<&'static str> {
+        FAILURE_NAMES.to_vec()
+    }
 }
 
 fn build(

@@ -322,3 +322,26 @@ def test_bad_actions_raise() -> None:
     venv.reset(seed=0)
     with pytest.raises(ValueError, match="actions"):
         venv.step(np.zeros((3, 2), np.float32))
+
+
+def test_env_options_are_checked_once_by_the_core() -> None:
+    """The gust names, the step and the failure names come from the core (Python kept
+    copies: its step range was (0, 0.1], the model's is [1e-5, 1] s)."""
+    import inspect
+
+    from wingslevel.envs import FAILURE_NAMES
+
+    assert FAILURE_NAMES[0] == "" and "tube" in FAILURE_NAMES and "diverged" in FAILURE_NAMES
+    with pytest.raises(wingslevel.ParameterError, match=r"`gusts` = \"stormy\""):
+        ImageSurveyEnv(gusts="stormy")
+    with pytest.raises(wingslevel.ParameterError, match=r"`dt` = 2"):
+        ImageSurveyEnv(dt=2.0)
+    env = ImageSurveyEnv(dt=0.2, decimation=1, plan="circle")
+    assert env.observation_space.contains(env.reset(seed=0)[0])
+    # The two constructors share their defaults.
+    single = inspect.signature(ImageSurveyEnv.__init__).parameters
+    vector = inspect.signature(ImageSurveyVectorEnv.__init__).parameters
+    shared = set(single) & set(vector) - {"self", "task"}
+    assert {"aircraft", "autopilot", "plan", "wind_mps", "gusts", "dt"} <= shared
+    for name in shared:
+        assert single[name].default == vector[name].default, name

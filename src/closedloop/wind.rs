@@ -1,6 +1,5 @@
 //! Wind for Python: steady NED vector plus optional Dryden gusts (`Wind`).
 
-use crate::errors::ParameterError;
 use crate::errors::{BindError, BindResult};
 use crate::pickling::Ctor;
 use nalgebra::Vector3;
@@ -30,16 +29,7 @@ impl PyWind {
     fn new(steady_ned: (f64, f64, f64), gusts: &str, seed: u64, agl_m: f64) -> PyResult<Self> {
         let steady = Vector3::new(steady_ned.0, steady_ned.1, steady_ned.2);
         wingslevel::dynamics::check_wind(&steady).map_err(BindError)?;
-        let intensity = match gusts {
-            "none" => GustIntensity::None,
-            "light" => GustIntensity::Light,
-            "moderate" => GustIntensity::Moderate,
-            other => {
-                return Err(ParameterError::new_err(format!(
-                    "`gusts` must be 'none', 'light' or 'moderate', got {other:?}"
-                )));
-            }
-        };
+        let intensity = GustIntensity::from_name(gusts).map_err(BindError)?;
         let inner = WindModel::from_table(steady, intensity, agl_m, seed).map_err(BindError)?;
         let g = gusts.to_string();
         Ok(PyWind {

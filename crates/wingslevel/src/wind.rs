@@ -70,6 +70,25 @@ pub enum GustIntensity {
     Moderate,
 }
 
+impl GustIntensity {
+    /// The names [`GustIntensity::from_name`] reads, in the order of the variants.
+    pub const NAMES: [&'static str; 3] = ["none", "light", "moderate"];
+
+    /// From its name, one of [`GustIntensity::NAMES`] (an error naming `gusts`).
+    pub fn from_name(name: &str) -> Result<Self> {
+        match name {
+            "none" => Ok(GustIntensity::None),
+            "light" => Ok(GustIntensity::Light),
+            "moderate" => Ok(GustIntensity::Moderate),
+            other => Err(Error::argument(
+                "gusts",
+                format!("{other:?}"),
+                "'none', 'light' or 'moderate'",
+            )),
+        }
+    }
+}
+
 /// Altitude row of the Dryden table (Beard & McLain, Table 4.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum AltitudeBand {

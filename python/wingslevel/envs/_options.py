@@ -18,7 +18,7 @@ __all__ = ["KIND_NAMES", "OBS_NAMES", "build_core", "draw_reset"]
 #: Observation entry names (see :class:`wingslevel.envs.ImageSurveyEnv`).
 OBS_NAMES: tuple[str, ...] = tuple(_core.SurveyEnvCore.obs_names())
 #: Failure names by code (code 0: no failure).
-FAILURE_NAMES: tuple[str, ...] = ("", "tube", "bank", "stall", "altitude", "airspeed", "diverged")
+FAILURE_NAMES: tuple[str, ...] = tuple(_core.SurveyEnvCore.failure_names())
 
 _PLANS: dict[str, Callable[[], Plan]] = {
     "figure_eight": plans.figure_eight,
@@ -26,7 +26,6 @@ _PLANS: dict[str, Callable[[], Plan]] = {
     "rectangle": plans.rectangle,
 }
 _AUTOPILOTS = {"aotc": autopilots.aotc, "ratc": autopilots.ratc}
-_GUSTS = ("none", "light", "moderate")
 
 
 def _number(name: str, value: Any) -> float:
@@ -39,17 +38,18 @@ def _number(name: str, value: Any) -> float:
 
 
 def build_core(
-    aircraft: str | Aircraft = "aerosonde",
-    autopilot: str | AutopilotSpec = "aotc",
-    plan: str | Plan = "figure_eight",
-    wind_mps: float = 0.0,
-    gusts: str = "none",
-    dt: float = 0.01,
+    aircraft: str | Aircraft,
+    autopilot: str | AutopilotSpec,
+    plan: str | Plan,
+    wind_mps: float,
+    gusts: str,
+    dt: float,
     **task: Any,
 ) -> _core.SurveyEnvCore:
     """Build the Rust core of an ``ImageSurvey`` environment from its options.
 
-    See :class:`wingslevel.envs.ImageSurveyEnv` for the options.
+    See :class:`wingslevel.envs.ImageSurveyEnv` for the options (the defaults are those of
+    its signature, which :class:`wingslevel.envs.ImageSurveyVectorEnv` shares).
 
     Returns
     -------
@@ -83,14 +83,10 @@ def build_core(
     elif not isinstance(plan, Plan):
         raise ArgumentError(f"`plan` must be a plan name or a wingslevel Plan, got {plan!r}")
     w = _number("wind_mps", wind_mps)
-    if gusts not in _GUSTS:
-        raise ArgumentError(f"`gusts` must be one of {_GUSTS}, got {gusts!r}")
     dt = _number("dt", dt)
-    if not 0.0 < dt <= 0.1:
-        raise ArgumentError(f"`dt` must be a step in (0, 0.1] s, got {dt}")
+    # The core checks the gust name, the step and the task options (it defaults those for
+    # the aircraft and the plan), naming the option.
     wind = Wind((0.0, w, 0.0), gusts, 0, max(plan.altitude_m, 1.0))
-    # The task options go to the core as given: it defaults them for the aircraft and the
-    # plan and checks them, naming the option.
     return _core.SurveyEnvCore(aircraft, autopilot, plan, wind, dt, task)
 
 

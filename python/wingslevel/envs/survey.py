@@ -39,7 +39,8 @@ class ImageSurveyEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     gusts : {"none", "light", "moderate"}
         Dryden gusts (reseeded from ``np_random`` at every reset).
     dt : float
-        Physics (RK4) step, s, in (0, 0.1].
+        Physics (RK4) step, s, in [1e-5, 1] (the model's range; the autopilots are
+        designed and the defaults chosen at 0.01).
     decimation : int
         Physics steps per agent step (default 2: 50 Hz agent at ``dt`` = 0.01).
     action_mode : {"lateral", "all", "assisted"}

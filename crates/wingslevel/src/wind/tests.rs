@@ -604,6 +604,20 @@ fn gusts_are_clone_and_send() {
     assert_clone_send::<WindModel>();
 }
 
+#[test]
+fn gust_intensity_names_read_back_and_others_are_refused_naming_gusts() {
+    let all = [
+        GustIntensity::None,
+        GustIntensity::Light,
+        GustIntensity::Moderate,
+    ];
+    for (name, g) in GustIntensity::NAMES.iter().zip(all) {
+        assert_eq!(GustIntensity::from_name(name).unwrap(), g);
+    }
+    let e = GustIntensity::from_name("severe").unwrap_err().to_string();
+    assert!(e.contains("`gusts`") && e.contains("severe"), "{e}");
+}
+
 // ---------------------------------------------------------------- steady, none, frozen
 
 #[test]
