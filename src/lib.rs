@@ -39,6 +39,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sensors::PySensors>()?;
     m.add_function(wrap_pyfunction!(closedloop::plan_figure_eight, m)?)?;
     m.add_function(wrap_pyfunction!(closedloop::plan_circle, m)?)?;
+    m.add_function(wrap_pyfunction!(closedloop::min_turn_radius, m)?)?;
+    m.add("G_DEFAULT", wingslevel::params::G_DEFAULT)?;
     m.add_function(wrap_pyfunction!(closedloop::plan_rectangle, m)?)?;
     m.add_function(wrap_pyfunction!(closedloop::plan_waypoints, m)?)?;
     m.add_function(wrap_pyfunction!(closedloop::plan_dubins, m)?)?;

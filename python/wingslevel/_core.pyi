@@ -50,6 +50,7 @@ __all__ = [
 ]
 
 __version__: str
+G_DEFAULT: float
 
 _F = npt.NDArray[np.float64]
 _ArrayLike = npt.ArrayLike
@@ -412,6 +413,7 @@ def run_batch_stacked(
 def synthesize(
     aircraft: Aircraft, va: float = 25.0, autopilot: AutopilotSpec | None = None
 ) -> dict[str, Any]: ...
+def min_turn_radius(airspeed_mps: float, max_bank_rad: float, g_mps2: float = ...) -> float: ...
 def footprint(
     states: _ArrayLike,
     track_course: _ArrayLike,

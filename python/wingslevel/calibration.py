@@ -102,6 +102,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from wingslevel import _core
 from wingslevel.errors import ParameterError
 from wingslevel.profiles import Profile
 
@@ -115,7 +116,7 @@ __all__ = [
     "roll_ki_per_kp",
 ]
 
-G = 9.81
+G = _core.G_DEFAULT
 VA = 25.0
 COMMAND = "wingslevel calibrate --write"
 
@@ -200,7 +201,7 @@ def geometry_rule(paper: pd.DataFrame | None = None) -> dict[int, dict[str, floa
         s = float(np.mean(rows.roll_std_deg))
         f = m * m / (m * m + s * s)
         phi_t = math.radians((m * m + s * s) / m)
-        r = VA**2 / (G * math.tan(phi_t))
+        r = _core.min_turn_radius(VA, phi_t, G)
         if fl == 1:
             side = 2 * r + 2 * math.pi * r * (1 - f) / f / 4
             out[1] = {"side_m": round(side, 1), "fillet_radius_m": round(r, 1)}

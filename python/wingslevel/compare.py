@@ -254,9 +254,10 @@ def window_stats(
     b_true = np.angle(np.exp(1j * (r.chi[m] - r.euler[m, 2])))
     true = _row(r.lateral_error[m], r.phi[m], b_true, agl_m)
     out.update({f"true_{k}": v for k, v in true.items()})
-    ba = np.degrees(r.beta[m])
-    out["beta_aero_mean_deg"] = float(ba.mean())
-    out["beta_aero_std_deg"] = float(ba.std())
+    # The aerodynamic sideslip's statistics: the sideslip columns of the core's row of it.
+    aero = _row(r.lateral_error[m], r.phi[m], r.beta[m], agl_m[:1])
+    out["beta_aero_mean_deg"] = aero["beta_mean_deg"]
+    out["beta_aero_std_deg"] = aero["beta_std_deg"]
     if rudder_limit is not None:
         out["rudder_sat_share"] = float(
             np.mean(np.abs(r.inputs[m, 2]) >= (1.0 - 1e-3) * float(rudder_limit))

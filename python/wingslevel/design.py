@@ -81,7 +81,7 @@ __all__ = [
     "yaw_plant",
 ]
 
-G: float = 9.81
+G: float = _core.G_DEFAULT
 """Gravitational acceleration used by default, m/s^2 (the Rust core's value)."""
 
 

@@ -444,7 +444,6 @@ def tune(
         ]
         df = sweep(grid, base, executor=executor, progress=progress)
         df["beta_rms_deg"] = np.hypot(df.beta_aero_mean_deg, df.beta_aero_std_deg)
-        df["lat_rms_m"] = np.hypot(df.lat_mean_m, df.lat_std_m)
         keys = [p.key for p in params]
         g = df.groupby(["flight", *keys], sort=False)[
             [tag, "beta_rms_deg", "rudder_sat_share", "lat_rms_m"]

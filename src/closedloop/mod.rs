@@ -11,8 +11,8 @@ pub mod wind;
 pub use autopilot_specs::{PyAutopilotSpec, autopilot_spec, survey_spec};
 pub use batch::{run_batch, run_batch_stacked};
 pub use plans::{
-    _plan_from_legs, PyPlan, plan_circle, plan_dubins, plan_figure_eight, plan_legs,
-    plan_rectangle, plan_waypoints,
+    _plan_from_legs, PyPlan, min_turn_radius, plan_circle, plan_dubins, plan_figure_eight,
+    plan_legs, plan_rectangle, plan_waypoints,
 };
 pub use simulator::PySimulator;
 pub use wind::PyWind;

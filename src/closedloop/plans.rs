@@ -149,6 +149,19 @@ pub fn plan_figure_eight(
     })
 }
 
+/// Minimum radius (m) of a coordinated level turn at `airspeed_mps` within the bank
+/// limit `max_bank_rad` under gravity `g_mps2` (default: the presets' 9.81 m/s^2):
+/// `va^2 / (g tan phi_max)`, the radius plans are checked against.
+#[pyfunction]
+#[pyo3(signature = (airspeed_mps, max_bank_rad, g_mps2 = wingslevel::params::G_DEFAULT))]
+pub fn min_turn_radius(airspeed_mps: f64, max_bank_rad: f64, g_mps2: f64) -> BindResult<f64> {
+    Ok(wingslevel::feasibility::min_turn_radius_checked(
+        airspeed_mps,
+        max_bank_rad,
+        g_mps2,
+    )?)
+}
+
 /// A circular orbit.
 #[pyfunction]
 #[pyo3(signature = (radius_m = 300.0, center = (0.0, 0.0), clockwise = true, turns = Some(1.0), altitude_m = 150.0, airspeed_mps = 25.0))]

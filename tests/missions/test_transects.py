@@ -126,3 +126,21 @@ def test_regeneration_refuses_what_it_does_not_reproduce(tmp_path: Path) -> None
     p.write_text(json.dumps(doc))
     with pytest.raises(MissionFormatError, match="corridor scan"):
         ms.load(p)
+
+
+def test_min_turn_radius_is_the_cores_turn_with_the_presets_gravity() -> None:
+    """Beard & McLain eq. 9.14 at the downwind ground speed; the mission loader used to keep
+    its own copy with another gravity (9.80665 against the presets' 9.81)."""
+    import math
+
+    import pytest
+    import wingslevel as wl
+    from wingslevel.missions import min_turn_radius
+
+    assert wl._core.G_DEFAULT == wl.Aircraft.preset("aerosonde").to_dict()["air"]["g"]
+    want = 28.0**2 / (9.81 * math.tan(math.radians(45.0)))
+    assert min_turn_radius(25.0, 45.0, wind_mps=-3.0) == pytest.approx(want, rel=1e-12)
+    with pytest.raises(wl.ParameterError, match="airspeed_mps"):
+        min_turn_radius(0.0)
+    with pytest.raises(wl.ParameterError, match=r"`max_bank_deg` = 90.*\(0, 90\)"):
+        min_turn_radius(25.0, 90.0)

@@ -15,6 +15,26 @@ pub fn min_turn_radius(va: f64, phi_max: f64, g: f64) -> f64 {
     va * va / (g * phi_max.tan())
 }
 
+/// [`min_turn_radius`] with its arguments checked: an error naming `airspeed_mps` unless
+/// `va` is finite and > 0, `max_bank_rad` unless `phi_max` is in (0, pi/2), `g_mps2`
+/// unless `g` is finite and > 0.
+pub fn min_turn_radius_checked(va: f64, phi_max: f64, g: f64) -> Result<f64> {
+    if !(va.is_finite() && va > 0.0) {
+        return Err(Error::argument("airspeed_mps", va, "an airspeed > 0 m/s"));
+    }
+    if !(phi_max > 0.0 && phi_max < std::f64::consts::FRAC_PI_2) {
+        return Err(Error::argument(
+            "max_bank_rad",
+            phi_max,
+            "a bank limit in (0, pi/2) rad",
+        ));
+    }
+    if !(g.is_finite() && g > 0.0) {
+        return Err(Error::argument("g_mps2", g, "a gravity > 0 m/s^2"));
+    }
+    Ok(min_turn_radius(va, phi_max, g))
+}
+
 /// `Ok` if every orbit and fillet of `manager` is at least [`min_turn_radius`] wide, else
 /// an error naming the plan keyword (`radius_m` for orbits, `fillet_radius_m` for
 /// fillets), the radius asked and the minimum.
@@ -48,6 +68,23 @@ mod tests {
     use super::*;
     use crate::guidance::plans::{Circle, Direction};
     use nalgebra::Vector2;
+
+    /// The checked radius is the formula's, and each argument out of range is named.
+    #[test]
+    fn checked_radius_names_its_arguments() {
+        let r = min_turn_radius_checked(25.0, std::f64::consts::FRAC_PI_4, 9.81).unwrap();
+        assert_eq!(r, min_turn_radius(25.0, std::f64::consts::FRAC_PI_4, 9.81));
+        for (va, phi, g, name) in [
+            (0.0, 0.5, 9.81, "airspeed_mps"),
+            (f64::NAN, 0.5, 9.81, "airspeed_mps"),
+            (25.0, std::f64::consts::FRAC_PI_2, 9.81, "max_bank_rad"),
+            (25.0, 0.0, 9.81, "max_bank_rad"),
+            (25.0, 0.5, -1.0, "g_mps2"),
+        ] {
+            let e = min_turn_radius_checked(va, phi, g).unwrap_err().to_string();
+            assert!(e.contains(&format!("`{name}`")), "{e}");
+        }
+    }
 
     #[test]
     fn minimum_radius_of_a_45_degree_turn() {

@@ -9,6 +9,9 @@ use crate::error::{Error, Result};
 use nalgebra::{Matrix3, SymmetricEigen};
 use serde::{Deserialize, Serialize};
 
+/// Gravitational acceleration of every preset, m/s^2 (Beard & McLain's value).
+pub const G_DEFAULT: f64 = 9.81;
+
 /// Mass and inertia (kg, kg m^2). The tensor is
 /// `[[jx, -jxy, -jxz], [-jxy, jy, -jyz], [-jxz, -jyz, jz]]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -278,7 +281,7 @@ impl AircraftParams {
             },
             air: Air {
                 rho: 1.2682,
-                g: 9.81,
+                g: G_DEFAULT,
                 e: 0.9,
             },
             lift: Lift {

@@ -41,13 +41,13 @@ LEG_COLUMNS = [
     "shoot_at_start",
 ]
 
-G = 9.80665
-
 
 def min_turn_radius(
     airspeed_mps: float, max_bank_deg: float = 35.0, wind_mps: float = 0.0
 ) -> float:
-    """Smallest turn radius a fixed wing holds over the ground: ``(Va + W)^2 / (g tan phi)``.
+    """Smallest turn radius a fixed wing holds over the ground: ``(Va + W)^2 / (g tan phi)``
+    (the core's :func:`wingslevel._core.min_turn_radius` at the downwind ground speed, with
+    the presets' gravity).
 
     Parameters
     ----------
@@ -62,9 +62,17 @@ def min_turn_radius(
     -------
     float
         Metres.
+
+    Raises
+    ------
+    ParameterError
+        If the airspeed is not > 0 or the bank limit not in (0, 90) degrees.
     """
-    v = airspeed_mps + abs(wind_mps)
-    return v * v / (G * math.tan(math.radians(max_bank_deg)))
+    if not 0.0 < max_bank_deg < 90.0:
+        # (Named here: the core names the bank in radians.)
+        raise ArgumentError(f"`max_bank_deg` = {max_bank_deg}: a bank limit in (0, 90) deg")
+    v = float(airspeed_mps) + abs(float(wind_mps))
+    return float(_core.min_turn_radius(v, math.radians(max_bank_deg)))
 
 
 def detect_format(text: str) -> str:
