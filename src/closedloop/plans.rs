@@ -154,6 +154,7 @@ pub fn plan_figure_eight(
 /// `va^2 / (g tan phi_max)`, the radius plans are checked against.
 #[pyfunction]
 #[pyo3(signature = (airspeed_mps, max_bank_rad, g_mps2 = wingslevel::params::G_DEFAULT))]
+#[pyo3(text_signature = "(airspeed_mps, max_bank_rad, g_mps2=9.81)")]
 pub fn min_turn_radius(airspeed_mps: f64, max_bank_rad: f64, g_mps2: f64) -> BindResult<f64> {
     Ok(wingslevel::feasibility::min_turn_radius_checked(
         airspeed_mps,

@@ -144,3 +144,7 @@ def test_min_turn_radius_is_the_cores_turn_with_the_presets_gravity() -> None:
         min_turn_radius(0.0)
     with pytest.raises(wl.ParameterError, match=r"`max_bank_deg` = 90.*\(0, 90\)"):
         min_turn_radius(25.0, 90.0)
+    import inspect
+
+    sig = inspect.signature(wl._core.min_turn_radius)
+    assert sig.parameters["g_mps2"].default == wl._core.G_DEFAULT
