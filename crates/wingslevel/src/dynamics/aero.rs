@@ -151,20 +151,46 @@ fn stall_sigma_folded<L: Lane>(m: f64, a0: f64, exp_2ma0: f64, alpha: L) -> L {
     }
 }
 
-/// Lift coefficient C_L(alpha) with stall blending.
+/// Lift coefficient C_L(alpha) with stall blending: the model's ([`AeroModel`]), with the
+/// sine and cosine of `alpha` formed from it.
 #[inline]
 pub fn c_lift(p: &AircraftParams, alpha: f64) -> f64 {
-    let s = stall_sigma(p, alpha);
-    let lin = p.lift.c_l_0 + p.lift.c_l_alpha * alpha;
     let (sa, ca) = Lane::sin_cos(alpha);
-    (1.0 - s) * lin + s * 2.0 * alpha.signum() * sa * sa * ca
+    lift_coefficient(p, stall_sigma(p, alpha), alpha, sa, ca)
 }
 
-/// Drag coefficient C_D(alpha) of the parabolic polar.
+/// Drag coefficient C_D(alpha) of the parabolic polar: the model's ([`AeroModel`]) for an
+/// aspect ratio `ar`.
 #[inline]
 pub fn c_drag(p: &AircraftParams, ar: f64, alpha: f64) -> f64 {
-    let lin = p.lift.c_l_0 + p.lift.c_l_alpha * alpha;
-    p.drag.c_d_p + lin * lin / (std::f64::consts::PI * p.air.e * ar)
+    drag_coefficient(p, inv_pi_e_ar(p, ar), alpha)
+}
+
+/// `1 / (pi e AR)`, the induced-drag factor of the polar.
+#[inline]
+fn inv_pi_e_ar(p: &AircraftParams, ar: f64) -> f64 {
+    1.0 / (std::f64::consts::PI * p.air.e * ar)
+}
+
+/// `C_L0 + C_L_alpha alpha`, the attached-flow lift line.
+#[inline(always)]
+fn linear_lift<L: Lane>(p: &AircraftParams, alpha: L) -> L {
+    alpha * p.lift.c_l_alpha + p.lift.c_l_0
+}
+
+/// The stall-blended lift coefficient at `alpha` (its sine `sa` and cosine `ca`) with the
+/// blend `sigma` ([`stall_sigma`]): the lift line when attached, a flat plate's
+/// `2 sign(alpha) sin^2 cos` beyond stall.
+#[inline(always)]
+fn lift_coefficient<L: Lane>(p: &AircraftParams, sigma: L, alpha: L, sa: L, ca: L) -> L {
+    (L::splat(1.0) - sigma) * linear_lift(p, alpha) + sigma * 2.0 * alpha.signum() * sa * sa * ca
+}
+
+/// The parabolic polar's drag coefficient at `alpha`, `inv_pi_e_ar` = [`inv_pi_e_ar`].
+#[inline(always)]
+fn drag_coefficient<L: Lane>(p: &AircraftParams, inv_pi_e_ar: f64, alpha: L) -> L {
+    let lin = linear_lift(p, alpha);
+    lin * lin * inv_pi_e_ar + p.drag.c_d_p
 }
 
 /// The aerodynamic model of one aircraft with its constant sub-products folded once, so
@@ -188,7 +214,7 @@ impl AeroModel {
         AeroModel {
             half_rho_s: 0.5 * rho * p.geometry.s,
             quarter_rho_s: 0.25 * rho * p.geometry.s,
-            inv_pi_e_ar: 1.0 / (std::f64::consts::PI * p.air.e * ar),
+            inv_pi_e_ar: inv_pi_e_ar(p, ar),
             exp_2ma0: (2.0 * p.stall.m * p.stall.alpha0).exp(),
         }
     }
@@ -244,9 +270,8 @@ impl AeroModel {
         }
 
         let sigma = stall_sigma_folded(p.stall.m, p.stall.alpha0, self.exp_2ma0, alpha);
-        let lin = alpha * p.lift.c_l_alpha + p.lift.c_l_0;
-        let c_l = (L::splat(1.0) - sigma) * lin + sigma * 2.0 * alpha.signum() * sa * sa * ca;
-        let c_d = lin * lin * self.inv_pi_e_ar + p.drag.c_d_p;
+        let c_l = lift_coefficient(p, sigma, alpha, sa, ca);
+        let c_d = drag_coefficient(p, self.inv_pi_e_ar, alpha);
 
         let lift = qs * (c_l + de * p.lift.c_l_delta_e) + rs * c * p.lift.c_l_q * qr;
         let drag = qs * (c_d + de * p.drag.c_d_delta_e) + rs * c * p.drag.c_d_q * qr;

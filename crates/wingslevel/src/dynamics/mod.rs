@@ -2,10 +2,6 @@
 
 pub mod aero;
 pub mod gravity;
-/// The lane types the physics is stepped in, under their former path.
-pub mod lanes {
-    pub use crate::lane::{F4, LANES, V3, mat_vec};
-}
 pub mod propulsion;
 pub mod rigid_body;
 
@@ -452,9 +448,6 @@ impl Dynamics {
 
 /// Air data of four aircraft ([`AirData`] lane by lane).
 pub(crate) type Air4 = AirLanes<F4>;
-
-pub(crate) use self::air_lanes as air4;
-pub(crate) use self::rotation_lanes as rotation4;
 
 /// The 13 entries of a state as lanes of one aircraft.
 #[inline(always)]

@@ -3,7 +3,7 @@
 
 use super::observation::Outcome;
 use super::options::{EnvConfig, ResetParams};
-use super::survey::{SurveyEnv, release, step_group};
+use super::survey::{SurveyEnv, release, step_envs};
 use crate::error::{Error, Result};
 use crate::lane::LANES;
 use crate::prefetch::prefetch;
@@ -190,7 +190,7 @@ fn step_chunk(
             }
         }
         if acts.iter().any(Option::is_some) {
-            let res = step_group(group, &acts[..group.len()], held);
+            let res = step_envs(group, &acts[..group.len()], held);
             for (o, r) in outs.iter_mut().zip(res) {
                 if let Some(r) = r {
                     *o = r;

@@ -177,7 +177,7 @@ impl SurveyEnv {
     pub fn step(&mut self, action: &[f64]) -> Outcome {
         // A group of one steps without lanes, so it holds nothing afterwards.
         let mut held = HeldLanes::default();
-        let [o, ..] = step_group(std::slice::from_mut(self), &[Some(action)], &mut held);
+        let [o, ..] = step_envs(std::slice::from_mut(self), &[Some(action)], &mut held);
         debug_assert!(held.is_empty());
         o.expect("the environment was given an action")
     }
@@ -321,7 +321,7 @@ impl SurveyEnv {
 /// # Panics
 /// If more than [`LANES`] environments are given, or not one entry of `actions` per
 /// environment.
-pub(super) fn step_group(
+pub(super) fn step_envs(
     envs: &mut [SurveyEnv],
     actions: &[Option<&[f64]>],
     held: &mut HeldLanes,
@@ -414,7 +414,7 @@ pub(super) fn step_group(
 }
 
 /// Write the autopilots' laws that `held` holds back into the environments `envs` (the
-/// slice [`step_group`] was given) and hold nothing.
+/// slice [`step_envs`] was given) and hold nothing.
 pub(super) fn release(envs: &mut [SurveyEnv], held: &mut HeldLanes) {
     if !held.is_empty() {
         with_simulators(envs, |sims| held.release(sims));

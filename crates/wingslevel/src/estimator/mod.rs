@@ -564,7 +564,7 @@ fn lanes3<L: Lane>(
     std::array::from_fn(|i| std::array::from_fn(|k| L::from_fn(|l| m(jacs[l])[i][k])))
 }
 
-/// The propagation's scratch of [`step_group_held`] (about 16 KB, kept per thread rather
+/// The propagation's scratch of [`step_filters_held`] (about 16 KB, kept per thread rather
 /// than cleared on the stack at every step).
 struct Scratch {
     fp: Products<F4>,
@@ -576,7 +576,7 @@ thread_local! {
 }
 
 /// The covariances of 1 to [`LANES`] filters gathered into the lanes of [`F4`] (lane `l`
-/// that of `ests[l]`, the lanes beyond repeating the first), for [`step_group_held`].
+/// that of `ests[l]`, the lanes beyond repeating the first), for [`step_filters_held`].
 pub(crate) fn gather_covariances(ests: &[&mut Estimator]) -> Box<Covariance<F4>> {
     let n = ests.len();
     assert!((1..=LANES).contains(&n));
@@ -600,7 +600,7 @@ pub(crate) fn write_back_covariance(cov: &Covariance<F4>, l: usize, est: &mut Es
 /// [`step_filters`] for 2 to [`LANES`] filters with the same step, their covariances held
 /// in the lanes of `cov` ([`gather_covariances`]; while they are held there, the filters'
 /// own covariances are stale), compiled for AVX2 when the processor has it.
-pub(crate) fn step_group_held(
+pub(crate) fn step_filters_held(
     ests: &mut [&mut Estimator],
     ys: &[&Readings],
     cov: &mut Covariance<F4>,
@@ -623,12 +623,12 @@ pub(crate) fn step_group_held(
 }
 
 /// [`step_filters`] for 2 to [`LANES`] filters with the same step, in the lanes of
-/// [`F4`]: their covariances gathered into lanes, stepped ([`step_group_held`]), and
+/// [`F4`]: their covariances gathered into lanes, stepped ([`step_filters_held`]), and
 /// written back.
 #[cfg(test)]
-pub(crate) fn step_group(ests: &mut [&mut Estimator], ys: &[&Readings]) {
+pub(crate) fn step_filters_in_lanes(ests: &mut [&mut Estimator], ys: &[&Readings]) {
     let mut cov = gather_covariances(ests);
-    step_group_held(ests, ys, &mut cov);
+    step_filters_held(ests, ys, &mut cov);
     for (l, e) in ests.iter_mut().enumerate() {
         write_back_covariance(&cov, l, e);
     }

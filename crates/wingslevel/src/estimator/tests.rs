@@ -250,7 +250,7 @@ fn chapter8_heading_is_biased_by_the_skid_and_the_es_ekf_is_not() {
     );
 }
 
-/// Filters stepped together in lanes (`step_group`) give, filter by filter, the bits they
+/// Filters stepped together in lanes (`step_filters_in_lanes`) give, filter by filter, the bits they
 /// give alone: three filters on other sensor settings, one of them reading a pitot
 /// airspeed below 5 m/s at some steps (its pitot update is skipped in its lane only), GPS
 /// fixes at other steps in each, with and without latency; the estimates and the
@@ -300,7 +300,7 @@ fn filters_in_lanes_equal_filters_alone() {
         }
         let mut refs: Vec<&mut super::Estimator> = grouped.iter_mut().collect();
         let yr: Vec<&Readings> = ys.iter().collect();
-        super::step_group(&mut refs, &yr);
+        super::step_filters_in_lanes(&mut refs, &yr);
         for (l, (a, g)) in alone.iter().zip(&grouped).enumerate() {
             assert_eq!(
                 format!("{:?}", a.estimate()),

@@ -72,11 +72,12 @@ fn tail_on(
 /// their active set changes and at their end). Holds nothing by default.
 #[derive(Debug, Default)]
 pub struct LawLanes {
-    held: Option<Held>,
+    held: Option<HeldLaws>,
 }
 
+/// The settings and states of a group's control laws while they are held in lanes.
 #[derive(Debug)]
-struct Held {
+struct HeldLaws {
     active: [usize; LANES],
     n: usize,
     law: LawSettings<F4>,
@@ -104,7 +105,7 @@ impl LawLanes {
     }
 
     /// The held laws of `sims[active[j]]`, gathered if another set (or none) is held.
-    fn hold(&mut self, sims: &mut [&mut Simulator], active: &[usize]) -> &mut Held {
+    fn hold(&mut self, sims: &mut [&mut Simulator], active: &[usize]) -> &mut HeldLaws {
         let same = self
             .held
             .as_ref()
@@ -119,7 +120,7 @@ impl LawLanes {
             let aps: [&Simulator; LANES] = std::array::from_fn(|l| &*sims[active[src(l)]]);
             let mut held_active = [0; LANES];
             held_active[..n].copy_from_slice(active);
-            self.held = Some(Held {
+            self.held = Some(HeldLaws {
                 active: held_active,
                 n,
                 law: LawSettings::<F4>::gather(|l| aps[l].autopilot.law().0),
@@ -144,7 +145,7 @@ pub(super) fn control_lanes(
     let n = active.len();
     assert!((1..=LANES).contains(&n));
     let isa = isa::active();
-    let (m, course) = (&inputs.m, &inputs.course);
+    let (m, course) = (&inputs.measured, &inputs.course);
     let held = laws.hold(sims, active);
     let (law, st, dt) = (&held.law, &mut held.st, held.dt);
     let heading = head_on(isa, law, st, m, course, dt);

@@ -15,11 +15,12 @@ use crate::lane::{F4, LANES};
 /// call it at their end). Holds nothing by default.
 #[derive(Debug, Default)]
 pub struct FilterLanes {
-    held: Option<Held>,
+    held: Option<HeldFilters>,
 }
 
+/// The covariances of a group's error-state filters while they are held in lanes.
 #[derive(Debug)]
-struct Held {
+struct HeldFilters {
     /// The simulators (indices into the group's slice) whose filters are in lanes, lane
     /// by lane.
     members: [usize; LANES],
@@ -105,13 +106,13 @@ impl FilterLanes {
         }
         let held = match &mut self.held {
             Some(h) => h,
-            None => self.held.insert(Held {
+            None => self.held.insert(HeldFilters {
                 members,
                 n,
                 cov: estimator::gather_covariances(&ests),
             }),
         };
-        estimator::step_group_held(&mut ests, &ys, &mut held.cov);
+        estimator::step_filters_held(&mut ests, &ys, &mut held.cov);
         drop(ys);
         for (p, used) in pending.iter_mut().zip(stepped) {
             if let (Some(p), true) = (p.as_mut(), used) {

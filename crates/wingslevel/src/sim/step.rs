@@ -7,7 +7,7 @@ use super::record::{StepRecord, kind_code};
 use super::simulator::Simulator;
 use crate::autopilot::{ApOutput, Measured};
 use crate::dynamics::aero::AirLanes;
-use crate::dynamics::{AirData, air4, rotation4};
+use crate::dynamics::{AirData, air_lanes, rotation_lanes};
 use crate::error::{Error, Result};
 use crate::guidance::PathCommand;
 use crate::guidance::follower_cache::{CourseInputs, course_command};
@@ -74,7 +74,7 @@ impl Kinematics {
     }
 }
 
-/// [`Kinematics`] of four states (rotation `r` row-major, as [`rotation4`]), lane by lane:
+/// [`Kinematics`] of four states (rotation `r` row-major, as [`rotation_lanes`]), lane by lane:
 /// the same kernels in the same order as [`Kinematics::of`], so each lane has the bits of
 /// that state alone.
 #[inline(always)]
@@ -179,8 +179,8 @@ impl StepEnd {
     /// [`StepEnd::of4_on`] on the level it was compiled for.
     #[inline(always)]
     fn of4(x: &[F4; 13], wind: &V3) -> [Self; LANES] {
-        let r = rotation4(x);
-        let air = air4(x, &r, wind);
+        let r = rotation_lanes(x);
+        let air = air_lanes(x, &r, wind);
         let kin = kinematics4(x, &r);
         std::array::from_fn(|l| StepEnd {
             r_bi: Matrix3::from_fn(|i, j| r[i][j].0[l]),
@@ -209,13 +209,13 @@ pub(super) fn same_bits(a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
 /// airspeed commands.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct ControlInputs<L = f64> {
-    pub(crate) m: Measured<L>,
+    pub(crate) measured: Measured<L>,
     pub(crate) course: CourseInputs<L>,
     pub(crate) h_c: L,
     pub(crate) va_c: L,
 }
 lanes_of!(ControlInputs { h_c, va_c } nested {
-    m: Measured,
+    measured: Measured,
     course: CourseInputs,
 });
 
@@ -306,11 +306,11 @@ impl Simulator {
     ) -> &'s StepStart {
         let mut inputs = ControlInputs::<f64>::default();
         let (cmd, air) = self.sense(&mut inputs, 0, &r_bi, &wind, air);
-        let chi_c = course_command(&inputs.course, inputs.m.chi);
+        let chi_c = course_command(&inputs.course, inputs.measured.chi);
         let (h_c, va_c) = (inputs.h_c, inputs.va_c);
         let out = self
             .autopilot
-            .update(chi_c, h_c, va_c, &inputs.m, self.dynamics.dt());
+            .update(chi_c, h_c, va_c, &inputs.measured, self.dynamics.dt());
         self.finish_start(slot, cmd, air, r_bi, wind, out, override_inputs)
     }
 
@@ -346,7 +346,7 @@ impl Simulator {
             Some(s) => s.measured(),
             None => kin.measured(&self.x, &air),
         };
-        inputs.m.set_lane(j, &m);
+        inputs.measured.set_lane(j, &m);
         // The follower's inputs from its cache (line frame, orbit distance).
         let course = self.guide.course_inputs(&self.follower, &cmd, &pos);
         inputs.course.set_lane(j, &course);
