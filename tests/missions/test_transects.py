@@ -131,6 +131,7 @@ def test_regeneration_refuses_what_it_does_not_reproduce(tmp_path: Path) -> None
 def test_min_turn_radius_is_the_cores_turn_with_the_presets_gravity() -> None:
     """Beard & McLain eq. 9.14 at the downwind ground speed; the mission loader used to keep
     its own copy with another gravity (9.80665 against the presets' 9.81)."""
+    import inspect
     import math
 
     import pytest
@@ -144,7 +145,5 @@ def test_min_turn_radius_is_the_cores_turn_with_the_presets_gravity() -> None:
         min_turn_radius(0.0)
     with pytest.raises(wl.ParameterError, match=r"`max_bank_deg` = 90.*\(0, 90\)"):
         min_turn_radius(25.0, 90.0)
-    import inspect
-
     sig = inspect.signature(wl._core.min_turn_radius)
     assert sig.parameters["g_mps2"].default == wl._core.G_DEFAULT
