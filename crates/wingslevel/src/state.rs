@@ -111,21 +111,37 @@ pub fn set_quat(x: &mut State, q: &UnitQuaternion<f64>) {
 }
 
 /// Rotation matrix body to NED, `R_b^i`, from the (not necessarily normalised) quaternion
-/// entries of a state. Written out so the stepper does not normalise twice.
+/// entries of a state ([`rotation_lanes`] of one aircraft).
 #[inline]
 pub fn rotation_body_to_ned(x: &State) -> Matrix3<f64> {
+    let entries: &[f64; 13] = x.as_slice().try_into().expect("a state has 13 entries");
+    let r = rotation_lanes(entries);
+    Matrix3::from_fn(|i, j| r[i][j])
+}
+
+/// The rotation body to NED of one state or several in lock step, row-major: the
+/// products of the (not necessarily normalised) quaternion entries, written out so the
+/// stepper does not normalise twice.
+#[inline(always)]
+pub fn rotation_lanes<L: Lane>(x: &[L; 13]) -> [[L; 3]; 3] {
     let (e0, e1, e2, e3) = (x[E0], x[E1], x[E2], x[E3]);
-    Matrix3::new(
-        e1 * e1 + e0 * e0 - e2 * e2 - e3 * e3,
-        2.0 * (e1 * e2 - e3 * e0),
-        2.0 * (e1 * e3 + e2 * e0),
-        2.0 * (e1 * e2 + e3 * e0),
-        e2 * e2 + e0 * e0 - e1 * e1 - e3 * e3,
-        2.0 * (e2 * e3 - e1 * e0),
-        2.0 * (e1 * e3 - e2 * e0),
-        2.0 * (e2 * e3 + e1 * e0),
-        e3 * e3 + e0 * e0 - e1 * e1 - e2 * e2,
-    )
+    [
+        [
+            e1 * e1 + e0 * e0 - e2 * e2 - e3 * e3,
+            (e1 * e2 - e3 * e0) * 2.0,
+            (e1 * e3 + e2 * e0) * 2.0,
+        ],
+        [
+            (e1 * e2 + e3 * e0) * 2.0,
+            e2 * e2 + e0 * e0 - e1 * e1 - e3 * e3,
+            (e2 * e3 - e1 * e0) * 2.0,
+        ],
+        [
+            (e1 * e3 - e2 * e0) * 2.0,
+            (e2 * e3 + e1 * e0) * 2.0,
+            e3 * e3 + e0 * e0 - e1 * e1 - e2 * e2,
+        ],
+    ]
 }
 
 /// Quaternion (scalar first) from Euler 3-2-1 angles.

@@ -128,14 +128,14 @@ impl Dynamics {
     #[inline]
     pub fn air_data(&self, x: &State, wind_ned: &Vector3<f64>) -> AirData {
         let x = lanes_of(x);
-        air_lanes(&x, &rotation_lanes(&x), &vec3(wind_ned)).into()
+        air_lanes(&x, &state::rotation_lanes(&x), &vec3(wind_ned)).into()
     }
 
     /// Total body force and moment (aerodynamics, propulsion, gravity).
     #[inline]
     pub fn forces_moments(&self, x: &State, u: &Inputs, wind_ned: &Vector3<f64>) -> ForcesMoments {
         let x = lanes_of(x);
-        let r = rotation_lanes(&x);
+        let r = state::rotation_lanes(&x);
         let air = air_lanes(&x, &r, &vec3(wind_ned));
         let (force, moment) = self.forces_moments_lanes(&x, &r, &air, &u.to_array());
         ForcesMoments {
@@ -145,7 +145,7 @@ impl Dynamics {
     }
 
     /// [`Dynamics::forces_moments`] of one aircraft or several in lock step, with the
-    /// rotation body to NED (row-major, [`rotation_lanes`]) and the air data
+    /// rotation body to NED (row-major, [`state::rotation_lanes`]) and the air data
     /// ([`air_lanes`]) of `x` formed; inputs `[delta_e, delta_a, delta_r, delta_t]`.
     #[inline(always)]
     pub fn forces_moments_lanes<L: Lane>(
@@ -188,7 +188,7 @@ impl Dynamics {
         u: &[L; 4],
         wind_ned: &Vec3<L>,
     ) -> [L; 13] {
-        let r = rotation_lanes(x);
+        let r = state::rotation_lanes(x);
         let air = air_lanes(x, &r, wind_ned);
         self.derivatives_lanes_ra(x, &r, &air, u)
     }
@@ -228,7 +228,7 @@ impl Dynamics {
     ) -> State {
         // What `step_lanes` forms first, formed here (outside the level's copy).
         let xl = lanes_of(x);
-        let r = rotation_lanes(&xl);
+        let r = state::rotation_lanes(&xl);
         let air: AirData = air_lanes(&xl, &r, &vec3(wind_ned)).into();
         self.step_from_on(isa, x, &Matrix3::from_fn(|i, j| r[i][j]), &air, u, wind_ned)
     }
@@ -288,7 +288,7 @@ impl Dynamics {
     /// [`Dynamics::step`] of that aircraft alone (one implementation; see [`crate::lane`]).
     #[inline(always)]
     pub fn step_lanes<L: Lane>(&self, x: &[L; 13], u: &[L; 4], wind_ned: &Vec3<L>) -> [L; 13] {
-        let r = rotation_lanes(x);
+        let r = state::rotation_lanes(x);
         let air = air_lanes(x, &r, wind_ned);
         self.step_lanes_from(x, &r, &air, u, wind_ned)
     }
@@ -461,31 +461,6 @@ fn vec3(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-/// [`state::rotation_body_to_ned`] of one state or several in lock step, row-major (the
-/// same operations in the same order).
-#[inline(always)]
-pub fn rotation_lanes<L: Lane>(x: &[L; 13]) -> [[L; 3]; 3] {
-    use state::{E0, E1, E2, E3};
-    let (e0, e1, e2, e3) = (x[E0], x[E1], x[E2], x[E3]);
-    [
-        [
-            e1 * e1 + e0 * e0 - e2 * e2 - e3 * e3,
-            (e1 * e2 - e3 * e0) * 2.0,
-            (e1 * e3 + e2 * e0) * 2.0,
-        ],
-        [
-            (e1 * e2 + e3 * e0) * 2.0,
-            e2 * e2 + e0 * e0 - e1 * e1 - e3 * e3,
-            (e2 * e3 - e1 * e0) * 2.0,
-        ],
-        [
-            (e1 * e3 - e2 * e0) * 2.0,
-            (e2 * e3 + e1 * e0) * 2.0,
-            e3 * e3 + e0 * e0 - e1 * e1 - e2 * e2,
-        ],
-    ]
-}
-
 /// [`Dynamics::air_data`] of one state or several (rotation `r` row-major).
 #[inline(always)]
 pub fn air_lanes<L: Lane>(x: &[L; 13], r: &[[L; 3]; 3], wind_ned: &Vec3<L>) -> AirLanes<L> {
@@ -529,19 +504,12 @@ pub fn check_wind(wind_ned: &Vector3<f64>) -> Result<()> {
     Ok(())
 }
 
-/// Renormalise the quaternion entries of a state in place.
+/// Renormalise the quaternion entries of a state in place ([`normalize_quat_lanes`] of
+/// one aircraft).
 #[inline]
 pub fn normalize_quat(x: &mut State) {
-    let n = (x[state::E0] * x[state::E0]
-        + x[state::E1] * x[state::E1]
-        + x[state::E2] * x[state::E2]
-        + x[state::E3] * x[state::E3])
-        .sqrt();
-    if n > 0.0 {
-        for i in state::E0..=state::E3 {
-            x[i] /= n;
-        }
-    }
+    let entries: &mut [f64; 13] = x.as_mut_slice().try_into().expect("a state has 13 entries");
+    normalize_quat_lanes(entries);
 }
 
 #[cfg(test)]

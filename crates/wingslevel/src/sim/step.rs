@@ -7,7 +7,7 @@ use super::record::{StepRecord, kind_code};
 use super::simulator::Simulator;
 use crate::autopilot::{ApOutput, Measured};
 use crate::dynamics::aero::AirLanes;
-use crate::dynamics::{AirData, air_lanes, rotation_lanes};
+use crate::dynamics::{AirData, air_lanes};
 use crate::error::{Error, Result};
 use crate::guidance::PathCommand;
 use crate::guidance::follower_cache::{CourseInputs, course_command};
@@ -16,6 +16,7 @@ use crate::lane::{F4, LANES, Lane, V3, lanes_of, mat_vec};
 use crate::math;
 use crate::sensing::EstRecord;
 use crate::sensors::Readings;
+use crate::state::rotation_lanes;
 use crate::state::{self, EulerArguments, Inputs, State};
 use nalgebra::{Matrix3, Vector3};
 
