@@ -64,8 +64,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Literal
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Literal, NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -455,6 +455,359 @@ def _identifiability(
     return diag, reasons
 
 
+@dataclass(frozen=True)
+class _Series:
+    """The per-sample inputs of one axis fit (time, rate, input and the optional signals)."""
+
+    t: NDArray[np.float64]
+    rate: np.ndarray
+    u: np.ndarray
+    other: np.ndarray | None
+    beta: np.ndarray | None
+    other_rate: np.ndarray | None
+
+    def take(self, idx: np.ndarray) -> _Series:
+        """The same series at the samples ``idx`` (a boolean mask or an index array)."""
+        return _Series(
+            t=self.t[idx],
+            rate=self.rate[idx],
+            u=self.u[idx],
+            other=None if self.other is None else self.other[idx],
+            beta=None if self.beta is None else self.beta[idx],
+            other_rate=None if self.other_rate is None else self.other_rate[idx],
+        )
+
+
+class _SideslipChoice(NamedTuple):
+    """Whether the fit may use the sideslip (``beta``, else None) and the cross terms."""
+
+    beta: np.ndarray | None
+    cross: bool
+
+
+@dataclass(frozen=True)
+class _Filtered:
+    """The samples on a uniform grid and the state-variable-filtered base regression.
+
+    ``y`` is the filtered derivative of the rate, ``X`` the columns ``-F x``, ``F u`` and
+    ``F 1``, both past the filter transient (``keep`` on the grid ``tg``).
+    """
+
+    tg: np.ndarray
+    keep: np.ndarray
+    ug: np.ndarray
+    og: np.ndarray | None
+    fs_data: float
+    fs: float
+    lam_v: float
+    y: np.ndarray
+    X: np.ndarray
+    n: int
+
+
+class _Augmentation(NamedTuple):
+    """The filtered optional regressors by term name and their sideslip diagnostics."""
+
+    columns: dict[str, np.ndarray]
+    diag: dict[str, float]
+
+
+class _Model(NamedTuple):
+    """The chosen model: its optional terms (in column order) and its regressor matrix."""
+
+    terms: tuple[str, ...]
+    X: np.ndarray
+
+
+@dataclass(frozen=True)
+class _Regression:
+    """The least-squares numbers of the final regression and its quality measures."""
+
+    a1: float
+    a2: float
+    d: float
+    half: np.ndarray
+    term_vals: dict[str, float]
+    term_half: dict[str, float]
+    r2: float
+    lb_p: float
+    bw: float
+
+
+def _choose_sideslip(
+    ts: np.ndarray,
+    bet: np.ndarray | None,
+    oth: np.ndarray | None,
+    orate: np.ndarray | None,
+    *,
+    axis: Axis,
+    use_beta: BetaMode,
+    cross: BetaMode,
+    notes: list[str],
+    forced: list[str],
+) -> _SideslipChoice:
+    """Decide whether the sideslip and the cross terms can enter the fit.
+
+    The sideslip is dropped when ``use_beta`` is False, when the data have none, or when
+    it covers less than 90 % of the samples; the cross terms need the sideslip, the other
+    rate and the other surface. Why a requested term is dropped is appended to ``forced``
+    (reasons that refuse the fit) or, under ``"auto"``, to ``notes``.
+    """
+    if use_beta is True and (bet is None or not np.isfinite(bet).any()):
+        forced.append("sideslip term requested but the data have no sideslip (AOA_SSA / AOA)")
+    if bet is not None and use_beta is not False and not forced:
+        ok = np.isfinite(bet) & np.isfinite(ts)
+        share = float(ok.mean()) if ok.size else 0.0
+        if share < 0.9:
+            msg = f"sideslip covers only {100 * share:.0f} % of the samples (need 90 %)"
+            (forced if use_beta is True else notes).append(msg + "; sideslip term not fitted")
+            bet = None
+    if bet is None or use_beta is False:
+        bet = None
+    want_cross = bet is not None and cross is not False
+    if want_cross and (orate is None or oth is None):
+        if cross is True:
+            forced.append(
+                f"cross terms requested but the data lack the {'p' if axis == 'yaw' else 'r'} "
+                "rate or the other surface"
+            )
+        want_cross = False
+    return _SideslipChoice(bet, want_cross)
+
+
+def _usable_samples(s: _Series, want_cross: bool) -> _Series:
+    """The samples where every signal the fit uses is finite.
+
+    The other rate is kept only with the cross terms (``want_cross``), and then also has to
+    be finite; the sideslip and the other surface, when given, always do.
+    """
+    good = np.isfinite(s.t) & np.isfinite(s.rate) & np.isfinite(s.u)
+    if s.other is not None:
+        good &= np.isfinite(s.other)
+    if s.beta is not None:
+        good &= np.isfinite(s.beta)
+    if want_cross and s.other_rate is not None:
+        good &= np.isfinite(s.other_rate)
+    if not want_cross:
+        s = replace(s, other_rate=None)
+    return s.take(good)
+
+
+def _filtered_regressors(s: _Series, fs_hz: float | None, lam: float | None) -> _Filtered:
+    """Resample the sorted samples on a uniform grid and filter the base regression.
+
+    The grid step is the median time step (the data rate ``fs_data``); ``fs`` is ``fs_hz``
+    when given, else the data rate; the filter bandwidth ``lam_v`` is ``lam`` when given,
+    else ``2 pi fs_data / 8``. Samples within ``6 / lam_v`` of the start are dropped.
+    """
+    nan = float("nan")
+    ts, x, uu, oth = s.t, s.rate, s.u, s.other
+    dt = np.diff(ts)
+    dt_med = float(np.median(dt[dt > 0])) if np.any(dt > 0) else nan
+    fs_data = 1.0 / dt_med if dt_med > 0 else nan
+    fs = float(fs_hz) if fs_hz is not None else fs_data
+    # uniform grid at the data rate
+    tg = ts[0] + dt_med * np.arange(math.floor((ts[-1] - ts[0]) / dt_med) + 1)
+    xg = np.interp(tg, ts, x)
+    ug = np.interp(tg, ts, uu)
+    og = None if oth is None else np.interp(tg, ts, oth)
+    lam_v = float(lam) if lam is not None else 2.0 * math.pi * fs_data / 8.0
+    fx, sfx = _svf(tg, xg, lam_v)
+    fu, _ = _svf(tg, ug, lam_v)
+    f1, _ = _svf(tg, np.ones_like(tg), lam_v)
+    keep = tg - tg[0] >= 6.0 / lam_v
+    y = sfx[keep]
+    X = np.column_stack([-fx[keep], fu[keep], f1[keep]])
+    return _Filtered(
+        tg=tg,
+        keep=keep,
+        ug=ug,
+        og=og,
+        fs_data=fs_data,
+        fs=fs,
+        lam_v=lam_v,
+        y=y,
+        X=X,
+        n=int(y.size),
+    )
+
+
+def _sideslip_regressors(s: _Series, f: _Filtered, axis: Axis, want_cross: bool) -> _Augmentation:
+    """The optional regressors, filtered like the base ones (none without sideslip).
+
+    ``c_beta`` is the filtered sideslip, with its filtered SNR (against its white-noise
+    floor filtered alike), standard deviation and noise floor in the diagnostics; with the
+    cross terms, the filtered other rate and other surface follow it.
+    """
+    names = [k for k, _ in _TERMS[axis]]
+    extra: dict[str, np.ndarray] = {}
+    diag_b: dict[str, float] = {}
+    bet, orate, og = s.beta, s.other_rate, f.og
+    tg, ts, keep, lam_v = f.tg, s.t, f.keep, f.lam_v
+    if bet is not None:
+        fb = _svf(tg, np.interp(tg, ts, bet), lam_v)[0][keep]
+        nb = _noise_floor(bet)
+        # white noise of variance nb^2 at fs_data leaves variance nb^2 lam / (4 fs) after F
+        nb_f = nb * math.sqrt(lam_v / (4.0 * f.fs_data))
+        snr_b = float(np.std(fb) / nb_f) if nb_f > 0 else (math.inf if np.std(fb) > 0 else 0.0)
+        diag_b.update(snr_beta=snr_b, std_beta=float(np.std(bet)), noise_beta=nb)
+        extra["c_beta"] = fb
+        if want_cross and orate is not None and og is not None:
+            extra[names[1]] = _svf(tg, np.interp(tg, ts, orate), lam_v)[0][keep]
+            extra[names[2]] = _svf(tg, og, lam_v)[0][keep]
+    return _Augmentation(extra, diag_b)
+
+
+def _regress(
+    xm: np.ndarray, y: np.ndarray, hac_lags: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Least squares of ``y`` on ``xm``: coefficients, residuals and 95 % HAC half-widths."""
+    th, *_ = np.linalg.lstsq(xm, y, rcond=None)
+    e = y - xm @ th
+    return th, e, 1.96 * np.sqrt(np.maximum(np.diag(_hac_cov(xm, e, hac_lags)), 0.0))
+
+
+def _augmented_problems(
+    Xa: np.ndarray,
+    extra: Mapping[str, np.ndarray],
+    diag_b: dict[str, float],
+    y: np.ndarray,
+    hac_lags: int,
+) -> list[str]:
+    """Why the sideslip-augmented regression ``Xa`` does not identify (empty when it does).
+
+    Fits it, adds the VIF of every non-constant regressor to ``diag_b`` (``vif_rate``,
+    ``vif_u``, ``vif_beta``, ...) and checks that the sideslip is excited, the regressors
+    are not collinear and ``c_beta`` is determined within +-50 %.
+    """
+    th_a, _, half_a = _regress(Xa, y, hac_lags)
+    vifs = _vif([Xa[:, j] for j in range(Xa.shape[1] - 1)])
+    vif_names = ["rate", "u", *("beta" if k == "c_beta" else k[2:] for k in extra)]
+    diag_b.update({f"vif_{nm}": v for nm, v in zip(vif_names, vifs, strict=True)})
+    problems = []
+    if not diag_b["snr_beta"] >= SNR_MIN:
+        problems.append(
+            f"sideslip not excited: filtered SNR {diag_b['snr_beta']:.1f} < {SNR_MIN:g} "
+            f"(std {math.degrees(diag_b['std_beta']):.3g} deg, noise "
+            f"{math.degrees(diag_b['noise_beta']):.3g} deg)"
+        )
+    worst = max(range(len(vifs)), key=lambda j: vifs[j])
+    if vifs[worst] > VIF_MAX:
+        problems.append(
+            f"augmented regressors collinear: VIF {vif_names[worst]} {vifs[worst]:.1f} "
+            f"> {VIF_MAX:g}"
+        )
+    cb, hb = float(th_a[2]), float(half_a[2])
+    if not (math.isfinite(hb) and hb <= REL_CI_MAX * abs(cb)):
+        problems.append(f"c_beta poorly determined: {cb:+.4g} +- {hb:.3g} (95 %)")
+    return problems
+
+
+def _choose_model(
+    f: _Filtered,
+    aug: _Augmentation,
+    hac_lags: int,
+    use_beta: BetaMode,
+    notes: list[str],
+    forced: list[str],
+) -> _Model:
+    """The base model eq:gen51, or the sideslip-augmented one when it identifies.
+
+    Under ``use_beta="auto"`` an augmented model with problems falls back to the base model
+    with a note; otherwise (``use_beta=True``) it is kept and its problems are appended to
+    ``forced``, so they refuse the fit.
+    """
+    terms: tuple[str, ...] = ()
+    X = f.X
+    extra = aug.columns
+    if extra:
+        Xa = np.column_stack([X[:, :2], *extra.values(), X[:, 2]])
+        problems = _augmented_problems(Xa, extra, aug.diag, f.y, hac_lags)
+        if problems and use_beta == "auto":
+            notes.append(
+                "sideslip logged but not used (" + "; ".join(problems) + "); fitted eq:gen51"
+            )
+        else:
+            forced.extend(problems)
+            terms = tuple(extra)
+            X = Xa
+    return _Model(terms, X)
+
+
+def _final_regression(model: _Model, f: _Filtered, hac_lags: int) -> _Regression:
+    """Fit the chosen model: coefficients, HAC half-widths, R^2, Ljung-Box p and bandwidth.
+
+    The whiteness test runs on the residuals decimated to the filter's correlation time
+    (every ``ceil(3 fs_data / lam)``-th sample).
+    """
+    nan = float("nan")
+    y, terms = f.y, model.terms
+    theta, res, half = _regress(model.X, y, hac_lags)
+    ss_tot = float(np.sum((y - y.mean()) ** 2))
+    r2 = 1.0 - float(np.sum(res**2)) / ss_tot if ss_tot > 0 else nan
+    dec = max(1, math.ceil(3.0 * f.fs_data / f.lam_v))
+    rd = res[::dec]
+    lb_p = _ljung_box(rd, max(1, min(20, rd.size // 5)))
+    a1, a2, d = float(theta[0]), float(theta[1]), float(theta[-1])
+    term_vals = {k: float(theta[2 + j]) for j, k in enumerate(terms)}
+    term_half = {k: float(half[2 + j]) for j, k in enumerate(terms)}
+    bw = abs(a1) / (2.0 * math.pi)
+    return _Regression(
+        a1=a1,
+        a2=a2,
+        d=d,
+        half=half,
+        term_vals=term_vals,
+        term_half=term_half,
+        r2=r2,
+        lb_p=lb_p,
+        bw=bw,
+    )
+
+
+def _fit_result(
+    axis: Axis,
+    reg: _Regression,
+    terms: tuple[str, ...],
+    *,
+    reasons: list[str],
+    notes: list[str],
+    diag: dict[str, float],
+    fs: float,
+    n: int,
+) -> FitResult:
+    """The :class:`FitResult` of a fit; coefficients and intervals are NaN if ``reasons``."""
+    nan = float("nan")
+    ident = not reasons
+    keys = ("a1", "a2", *terms, "d")
+    vals = (reg.a1, reg.a2, *reg.term_vals.values(), reg.d)
+    halves = (reg.half[0], reg.half[1], *reg.term_half.values(), reg.half[-1])
+    ci = {
+        k: ((v - h, v + h) if ident else (nan, nan))
+        for k, v, h in zip(keys, vals, halves, strict=True)
+    }
+    return FitResult(
+        axis=axis,
+        a1=reg.a1 if ident else nan,
+        a2=reg.a2 if ident else nan,
+        d=reg.d if ident else nan,
+        ci=ci,
+        r2=reg.r2,
+        ljung_box_p=reg.lb_p,
+        white=bool(reg.lb_p > 0.01),
+        fs_hz=fs,
+        bandwidth_hz=reg.bw,
+        n=n,
+        identifiable=ident,
+        reasons=reasons,
+        raw=dict(zip(keys, vals, strict=True)),
+        diagnostics=diag,
+        model=_model_string(axis, terms),
+        terms={k: (v if ident else nan) for k, v in reg.term_vals.items()},
+        notes=notes,
+    )
+
+
 def fit_axis(
     t: ArrayLike,
     rate: ArrayLike,
@@ -524,178 +877,38 @@ def fit_axis(
     orate = None if other_rate is None else np.asarray(other_rate, dtype=float)
     notes: list[str] = []
     forced: list[str] = []  # reasons that refuse a fit with use_beta=True
-    if use_beta is True and (bet is None or not np.isfinite(bet).any()):
-        forced.append("sideslip term requested but the data have no sideslip (AOA_SSA / AOA)")
-    if bet is not None and use_beta is not False and not forced:
-        ok = np.isfinite(bet) & np.isfinite(ts)
-        share = float(ok.mean()) if ok.size else 0.0
-        if share < 0.9:
-            msg = f"sideslip covers only {100 * share:.0f} % of the samples (need 90 %)"
-            (forced if use_beta is True else notes).append(msg + "; sideslip term not fitted")
-            bet = None
-    if bet is None or use_beta is False:
-        bet = None
-    want_cross = bet is not None and cross is not False
-    if want_cross and (orate is None or oth is None):
-        if cross is True:
-            forced.append(
-                f"cross terms requested but the data lack the {'p' if axis == 'yaw' else 'r'} "
-                "rate or the other surface"
-            )
-        want_cross = False
-    good = np.isfinite(ts) & np.isfinite(x) & np.isfinite(uu)
-    if oth is not None:
-        good &= np.isfinite(oth)
-    if bet is not None:
-        good &= np.isfinite(bet)
-    if want_cross and orate is not None:
-        good &= np.isfinite(orate)
-    ts = ts[good]
-    x, uu = x[good], uu[good]
-    oth = None if oth is None else oth[good]
-    bet = None if bet is None else bet[good]
-    orate = None if orate is None or not want_cross else orate[good]
-    reasons: list[str] = []
-    u_name = "rudder" if axis == "yaw" else "aileron"
-    o_name = "aileron" if axis == "yaw" else "rudder"
-    nan = float("nan")
-    if ts.size < MIN_SAMPLES:
-        return _refused(axis, ts.size, [f"only {ts.size} usable samples (need {MIN_SAMPLES})"])
-    order = np.argsort(ts)
-    ts = ts[order]
-    x, uu = x[order], uu[order]
-    oth = None if oth is None else oth[order]
-    bet = None if bet is None else bet[order]
-    orate = None if orate is None else orate[order]
-    dt = np.diff(ts)
-    dt_med = float(np.median(dt[dt > 0])) if np.any(dt > 0) else nan
-    fs_data = 1.0 / dt_med if dt_med > 0 else nan
-    fs = float(fs_hz) if fs_hz is not None else fs_data
-    # uniform grid at the data rate
-    tg = ts[0] + dt_med * np.arange(math.floor((ts[-1] - ts[0]) / dt_med) + 1)
-    xg = np.interp(tg, ts, x)
-    ug = np.interp(tg, ts, uu)
-    og = None if oth is None else np.interp(tg, ts, oth)
-    lam_v = float(lam) if lam is not None else 2.0 * math.pi * fs_data / 8.0
-    fx, sfx = _svf(tg, xg, lam_v)
-    fu, _ = _svf(tg, ug, lam_v)
-    f1, _ = _svf(tg, np.ones_like(tg), lam_v)
-    keep = tg - tg[0] >= 6.0 / lam_v
-    y = sfx[keep]
-    X = np.column_stack([-fx[keep], fu[keep], f1[keep]])
-    n = int(y.size)
-    if n < MIN_SAMPLES:
-        return _refused(axis, n, [f"record too short: {n} samples after the filter transient"])
-    hac_lags = max(1, math.ceil(4.0 * fs_data / lam_v))
-
-    # optional regressors (filtered alike), inserted before the constant
-    names = [k for k, _ in _TERMS[axis]]
-    extra: dict[str, np.ndarray] = {}
-    diag_b: dict[str, float] = {}
-    if bet is not None:
-        fb = _svf(tg, np.interp(tg, ts, bet), lam_v)[0][keep]
-        nb = _noise_floor(bet)
-        # white noise of variance nb^2 at fs_data leaves variance nb^2 lam / (4 fs) after F
-        nb_f = nb * math.sqrt(lam_v / (4.0 * fs_data))
-        snr_b = float(np.std(fb) / nb_f) if nb_f > 0 else (math.inf if np.std(fb) > 0 else 0.0)
-        diag_b.update(snr_beta=snr_b, std_beta=float(np.std(bet)), noise_beta=nb)
-        extra["c_beta"] = fb
-        if want_cross and orate is not None and og is not None:
-            extra[names[1]] = _svf(tg, np.interp(tg, ts, orate), lam_v)[0][keep]
-            extra[names[2]] = _svf(tg, og, lam_v)[0][keep]
-
-    def regress(xm: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        th, *_ = np.linalg.lstsq(xm, y, rcond=None)
-        e = y - xm @ th
-        return th, e, 1.96 * np.sqrt(np.maximum(np.diag(_hac_cov(xm, e, hac_lags)), 0.0))
-
-    terms: tuple[str, ...] = ()
-    if extra:
-        Xa = np.column_stack([X[:, :2], *extra.values(), X[:, 2]])
-        th_a, _, half_a = regress(Xa)
-        vifs = _vif([Xa[:, j] for j in range(Xa.shape[1] - 1)])
-        vif_names = ["rate", "u", *("beta" if k == "c_beta" else k[2:] for k in extra)]
-        diag_b.update({f"vif_{nm}": v for nm, v in zip(vif_names, vifs, strict=True)})
-        problems = []
-        if not diag_b["snr_beta"] >= SNR_MIN:
-            problems.append(
-                f"sideslip not excited: filtered SNR {diag_b['snr_beta']:.1f} < {SNR_MIN:g} "
-                f"(std {math.degrees(diag_b['std_beta']):.3g} deg, noise "
-                f"{math.degrees(diag_b['noise_beta']):.3g} deg)"
-            )
-        worst = max(range(len(vifs)), key=lambda j: vifs[j])
-        if vifs[worst] > VIF_MAX:
-            problems.append(
-                f"augmented regressors collinear: VIF {vif_names[worst]} {vifs[worst]:.1f} "
-                f"> {VIF_MAX:g}"
-            )
-        cb, hb = float(th_a[2]), float(half_a[2])
-        if not (math.isfinite(hb) and hb <= REL_CI_MAX * abs(cb)):
-            problems.append(f"c_beta poorly determined: {cb:+.4g} +- {hb:.3g} (95 %)")
-        if problems and use_beta == "auto":
-            notes.append(
-                "sideslip logged but not used (" + "; ".join(problems) + "); fitted eq:gen51"
-            )
-        else:
-            forced.extend(problems)
-            terms = tuple(extra)
-            X = Xa
-    theta, res, half = regress(X)
-    ss_tot = float(np.sum((y - y.mean()) ** 2))
-    r2 = 1.0 - float(np.sum(res**2)) / ss_tot if ss_tot > 0 else nan
-    dec = max(1, math.ceil(3.0 * fs_data / lam_v))
-    rd = res[::dec]
-    lb_p = _ljung_box(rd, max(1, min(20, rd.size // 5)))
-    a1, a2, d = float(theta[0]), float(theta[1]), float(theta[-1])
-    term_vals = {k: float(theta[2 + j]) for j, k in enumerate(terms)}
-    term_half = {k: float(half[2 + j]) for j, k in enumerate(terms)}
-    bw = abs(a1) / (2.0 * math.pi)
-
-    diag, checks = _identifiability(
-        uu=uu,
-        x=x,
-        X=X,
-        n=n,
-        lam_v=lam_v,
-        hac_lags=hac_lags,
-        diag_b=diag_b,
-        fs=fs,
-        bw=bw,
-        gs=gs,
-        ug=ug,
-        og=og,
-        names=(u_name, o_name),
-        fitted=((a1, half[0]), (a2, half[1])),
+    side = _choose_sideslip(
+        ts, bet, oth, orate, axis=axis, use_beta=use_beta, cross=cross, notes=notes, forced=forced
     )
-    reasons.extend(checks)
-    reasons.extend(forced)
-    ident = not reasons
-    keys = ("a1", "a2", *terms, "d")
-    vals = (a1, a2, *term_vals.values(), d)
-    halves = (half[0], half[1], *term_half.values(), half[-1])
-    ci = {
-        k: ((v - h, v + h) if ident else (nan, nan))
-        for k, v, h in zip(keys, vals, halves, strict=True)
-    }
-    return FitResult(
-        axis=axis,
-        a1=a1 if ident else nan,
-        a2=a2 if ident else nan,
-        d=d if ident else nan,
-        ci=ci,
-        r2=r2,
-        ljung_box_p=lb_p,
-        white=bool(lb_p > 0.01),
-        fs_hz=fs,
-        bandwidth_hz=bw,
-        n=n,
-        identifiable=ident,
-        reasons=reasons,
-        raw=dict(zip(keys, vals, strict=True)),
-        diagnostics=diag,
-        model=_model_string(axis, terms),
-        terms={k: (v if ident else nan) for k, v in term_vals.items()},
-        notes=notes,
+    s = _usable_samples(_Series(ts, x, uu, oth, side.beta, orate), side.cross)
+    if s.t.size < MIN_SAMPLES:
+        return _refused(axis, s.t.size, [f"only {s.t.size} usable samples (need {MIN_SAMPLES})"])
+    s = s.take(np.argsort(s.t))
+    f = _filtered_regressors(s, fs_hz, lam)
+    if f.n < MIN_SAMPLES:
+        return _refused(axis, f.n, [f"record too short: {f.n} samples after the filter transient"])
+    hac_lags = max(1, math.ceil(4.0 * f.fs_data / f.lam_v))
+    aug = _sideslip_regressors(s, f, axis, side.cross)
+    model = _choose_model(f, aug, hac_lags, use_beta, notes, forced)
+    reg = _final_regression(model, f, hac_lags)
+    diag, checks = _identifiability(
+        uu=s.u,
+        x=s.rate,
+        X=model.X,
+        n=f.n,
+        lam_v=f.lam_v,
+        hac_lags=hac_lags,
+        diag_b=aug.diag,
+        fs=f.fs,
+        bw=reg.bw,
+        gs=gs,
+        ug=f.ug,
+        og=f.og,
+        names=("rudder", "aileron") if axis == "yaw" else ("aileron", "rudder"),
+        fitted=((reg.a1, reg.half[0]), (reg.a2, reg.half[1])),
+    )
+    return _fit_result(
+        axis, reg, model.terms, reasons=[*checks, *forced], notes=notes, diag=diag, fs=f.fs, n=f.n
     )
 
 

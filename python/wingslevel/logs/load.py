@@ -21,7 +21,7 @@ from collections import Counter
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -330,10 +330,26 @@ def _damage(path: Path, what: str, on_damage: str, notes: list[str]) -> None:
     notes.append(msg)
 
 
-def _read_tlog(
-    path: Path, notes: list[str], on_damage: str
-) -> tuple[dict[str, list[dict]], Counter]:
-    data = path.read_bytes()
+_TlogRecord = tuple[int, str, int, int, dict]
+"""A kept tlog message: (position in the stream, type, system id, component id, fields)."""
+
+
+class _TlogPackets(NamedTuple):
+    """What a pass over a tlog read: messages kept, counts by type, checksum failures."""
+
+    raw: list[_TlogRecord]
+    counts: Counter
+    n_bad: int
+
+
+def _check_tlog_framing(
+    path: Path, data: bytes, notes: list[str], on_damage: str
+) -> _integrity.Integrity:
+    """Walk the MAVLink framing of ``data``; raise when it holds no packet at all.
+
+    A file of which more than 1 % of the bytes are outside any packet (corrupt) or that
+    ends inside a packet (truncated) is damage, handled by :func:`_damage`.
+    """
     integ = _integrity.check_tlog(data)
     if integ.records == 0:
         raise LogFormatError(f"{path.name}: no MAVLink packets found ({len(data)} bytes)")
@@ -352,9 +368,18 @@ def _read_tlog(
             on_damage,
             notes,
         )
+    return integ
+
+
+def _parse_tlog(path: Path) -> _TlogPackets:
+    """Read every message of the tlog with pymavlink, keeping those of ``_TLOG_TYPES``.
+
+    All types are counted; ``BAD_DATA`` (checksum failures) are counted apart as
+    ``n_bad``. A pymavlink failure is raised as :class:`LogFormatError`.
+    """
     mavutil = _mavutil()
     counts: Counter = Counter()
-    raw: list[tuple[int, str, int, int, dict]] = []
+    raw: list[_TlogRecord] = []
     wanted = set(_TLOG_TYPES)
     n_bad = 0
     try:
@@ -380,6 +405,22 @@ def _read_tlog(
         raise LogFormatError(
             f"{path.name}: cannot parse as a MAVLink telemetry log: {exc}"
         ) from exc
+    return _TlogPackets(raw, counts, n_bad)
+
+
+def _report_tlog_losses(
+    path: Path,
+    integ: _integrity.Integrity,
+    packets: _TlogPackets,
+    notes: list[str],
+    on_damage: str,
+) -> None:
+    """Report the packets lost: as damage above 1 % checksum failures, else as a note.
+
+    Below the corruption threshold the loss is estimated from the packets that fail their
+    checksum and the runs of bytes outside any packet.
+    """
+    counts, n_bad = packets.counts, packets.n_bad
     total = sum(counts.values())
     if total and n_bad / total > _MAX_BAD_FRACTION:
         _damage(
@@ -403,10 +444,14 @@ def _read_tlog(
                 f"{integ.bad_regions} run(s) outside any packet, about {hidden} packet(s), "
                 f"first at byte {integ.first_bad_offset})"
             )
-    if not raw:
-        raise LogFormatError(f"{path.name}: no usable MAVLink messages")
 
-    # the autopilot: the most frequent HEARTBEAT sender that is not a GCS
+
+def _autopilot_records(raw: list[_TlogRecord]) -> list[_TlogRecord]:
+    """The messages of the autopilot: the most frequent HEARTBEAT sender that is not a GCS.
+
+    Without such a HEARTBEAT, the system that sends the most ATTITUDE (else the first
+    message's system), with the HEARTBEATs of all its components.
+    """
     hb = Counter(
         (s, c)
         for _, t, s, c, d in raw
@@ -420,13 +465,21 @@ def _read_tlog(
         by_att = Counter(s for _, t, s, _, _ in raw if t == "ATTITUDE").most_common(1)
         sysid = by_att[0][0] if by_att else raw[0][2]
         compid = None
-    raw = [
+    return [
         r
         for r in raw
         if r[2] == sysid and (r[1] != "HEARTBEAT" or compid is None or r[3] == compid)
     ]
 
-    # boot clock: reference points from messages that carry it
+
+def _boot_clock_reference(
+    path: Path, raw: list[_TlogRecord], notes: list[str]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Stream positions and boot times of the messages that carry the boot clock.
+
+    Raise :class:`MissingMessageError` when none does; note when the clock goes back by
+    more than 5 s (an autopilot reboot).
+    """
     ref_i, ref_t = [], []
     for i, mtype, _, _, d in raw:
         if mtype in _TLOG_CLOCK and mtype not in _TLOG_CLOCK_NOREF:
@@ -449,6 +502,18 @@ def _read_tlog(
             f"{path.name}: the boot clock goes back {drops.size} time(s) (autopilot reboot?); "
             "times after it are kept as logged"
         )
+    return ri, rt
+
+
+def _timestamped_by_type(
+    raw: list[_TlogRecord], ri: np.ndarray, rt: np.ndarray
+) -> dict[str, list[dict]]:
+    """The messages' fields by type, each with its boot time ``_t``.
+
+    A message's own boot-clock field is used when positive (a wrapped uint32 ``time_usec``
+    of SERVO_OUTPUT_RAW unwrapped), else the time interpolated on its stream position
+    between the reference points ``(ri, rt)``.
+    """
     out: dict[str, list[dict]] = {}
     for i, mtype, _, _, d in raw:
         t_est = float(np.interp(i, ri, rt))
@@ -462,7 +527,21 @@ def _read_tlog(
             t = t_est
         d["_t"] = t
         out.setdefault(mtype, []).append(d)
-    return out, counts
+    return out
+
+
+def _read_tlog(
+    path: Path, notes: list[str], on_damage: str
+) -> tuple[dict[str, list[dict]], Counter]:
+    data = path.read_bytes()
+    integ = _check_tlog_framing(path, data, notes, on_damage)
+    packets = _parse_tlog(path)
+    _report_tlog_losses(path, integ, packets, notes, on_damage)
+    if not packets.raw:
+        raise LogFormatError(f"{path.name}: no usable MAVLink messages")
+    raw = _autopilot_records(packets.raw)
+    ri, rt = _boot_clock_reference(path, raw, notes)
+    return _timestamped_by_type(raw, ri, rt), packets.counts
 
 
 def _read_dataflash(
@@ -802,16 +881,12 @@ def _finish(
     )
 
 
-def _build_tlog(
-    p: Path,
-    raw: dict[str, list[dict]],
-    counts: Counter,
-    notes: list[str],
-    servo_functions: Mapping[int, int | str] | None,
-    throws_deg: Mapping[str, float] | float | None,
-    home: tuple[float, float, float] | None,
-) -> FlightLog:
-    mavutil = _mavutil()
+def _tlog_motion_frames(raw: dict[str, list[dict]]) -> dict[str, pd.DataFrame]:
+    """The attitude (with Euler rates), position, airspeed, groundspeed and HUD frames.
+
+    From ATTITUDE, GLOBAL_POSITION_INT (scaled to deg, m, m/s) and VFR_HUD; a frame the
+    log has no rows for is left out.
+    """
     frames: dict[str, pd.DataFrame] = {}
     att = _df(
         raw.get("ATTITUDE", []),
@@ -859,6 +934,17 @@ def _build_tlog(
         frames["airspeed"] = hud[["airspeed"]].copy()
         frames["groundspeed"] = hud[["groundspeed"]].copy()
         frames["hud"] = hud
+    return frames
+
+
+def _tlog_aux_frames(raw: dict[str, list[dict]]) -> dict[str, pd.DataFrame]:
+    """The height above ground, servo, navigation, sideslip, mission and text frames.
+
+    From TERRAIN_REPORT / RANGEFINDER, SERVO_OUTPUT_RAW (port 0, channels never logged
+    dropped), NAV_CONTROLLER_OUTPUT, AOA_SSA (to rad), MISSION_CURRENT,
+    POSITION_TARGET_GLOBAL_INT and STATUSTEXT; a frame without rows is left out.
+    """
+    frames: dict[str, pd.DataFrame] = {}
     ter = _df(
         raw.get("TERRAIN_REPORT", []),
         {"terrain": "current_height", "terrain_height": "terrain_height"},
@@ -908,10 +994,15 @@ def _build_tlog(
             {"severity": [r["severity"] for r in st], "text": [r["text"] for r in st]},
             index=pd.Index([r["_t"] for r in st], name="t_s"),
         )
-    params: dict[str, float] = {}
-    for r in raw.get("PARAM_VALUE", []):
-        params[str(r["param_id"])] = float(r["param_value"])
-    # mission: the last download (items after the last MISSION_COUNT win)
+    return frames
+
+
+def _tlog_mission_rows(raw: dict[str, list[dict]]) -> list[dict]:
+    """The mission items of the last download, by sequence number.
+
+    MISSION_ITEM and MISSION_ITEM_INT of the main mission (``mission_type`` 0); items after
+    the last MISSION_COUNT win, and those beyond its count are dropped.
+    """
     items: dict[int, dict] = {}
     for kind in ("MISSION_ITEM", "MISSION_ITEM_INT"):
         scale = 1e-7 if kind.endswith("_INT") else 1.0
@@ -932,9 +1023,46 @@ def _build_tlog(
     if mcount and items:
         nmax = int(mcount[-1]["count"])
         items = {k: v for k, v in items.items() if k < nmax}
-    mission_rows = [items[k] for k in sorted(items)]
-    hp = raw.get("HOME_POSITION", [])
+    return [items[k] for k in sorted(items)]
+
+
+def _tlog_modes(
+    mavutil: Any, raw: dict[str, list[dict]], frames: dict[str, pd.DataFrame]
+) -> pd.DataFrame:
+    """Flight-mode intervals from the autopilot's HEARTBEAT ``custom_mode``.
+
+    Mode names follow the vehicle type of the first HEARTBEAT; the last interval ends at
+    the last time in ``frames``.
+    """
+    hb = raw.get("HEARTBEAT", [])
+    t_end = max((float(f.index.max()) for f in frames.values() if len(f)), default=0.0)
+    if hb:
+        mav_type = int(hb[0].get("type", 1))
+        times = np.asarray([r["_t"] for r in hb])
+        nums = np.asarray([int(r["custom_mode"]) for r in hb])
+        names = [_plane_mode_name(mavutil, n, mav_type) for n in nums]
+        return _mode_intervals(times, nums, names, t_end)
+    return _mode_intervals(np.array([]), np.array([]), [], t_end)
+
+
+def _build_tlog(
+    p: Path,
+    raw: dict[str, list[dict]],
+    counts: Counter,
+    notes: list[str],
+    servo_functions: Mapping[int, int | str] | None,
+    throws_deg: Mapping[str, float] | float | None,
+    home: tuple[float, float, float] | None,
+) -> FlightLog:
+    mavutil = _mavutil()
+    frames = _tlog_motion_frames(raw)
+    frames.update(_tlog_aux_frames(raw))
+    params: dict[str, float] = {}
+    for r in raw.get("PARAM_VALUE", []):
+        params[str(r["param_id"])] = float(r["param_value"])
+    mission_rows = _tlog_mission_rows(raw)
     home_cands = []
+    hp = raw.get("HOME_POSITION", [])
     if hp:
         r = hp[-1]
         home_cands.append(
@@ -943,17 +1071,7 @@ def _build_tlog(
                 (r["latitude"] * 1e-7, r["longitude"] * 1e-7, r["altitude"] * 1e-3),
             )
         )
-    # modes from the autopilot's HEARTBEAT
-    hb = raw.get("HEARTBEAT", [])
-    t_end = max((float(f.index.max()) for f in frames.values() if len(f)), default=0.0)
-    if hb:
-        mav_type = int(hb[0].get("type", 1))
-        times = np.asarray([r["_t"] for r in hb])
-        nums = np.asarray([int(r["custom_mode"]) for r in hb])
-        names = [_plane_mode_name(mavutil, n, mav_type) for n in nums]
-        modes = _mode_intervals(times, nums, names, t_end)
-    else:
-        modes = _mode_intervals(np.array([]), np.array([]), [], t_end)
+    modes = _tlog_modes(mavutil, raw, frames)
     return _finish(
         p,
         frames,
@@ -987,37 +1105,44 @@ def _agl(ter: pd.DataFrame, rng: pd.DataFrame) -> dict[str, pd.DataFrame]:
     return {}
 
 
-def _build_dataflash(
-    p: Path,
-    raw: dict[str, list[dict]],
-    counts: Counter,
-    notes: list[str],
-    servo_functions: Mapping[int, int | str] | None,
-    throws_deg: Mapping[str, float] | float | None,
-    home: tuple[float, float, float] | None,
-) -> FlightLog:
-    mavutil = _mavutil()
-    frames: dict[str, pd.DataFrame] = {}
+def _dataflash_attitude(
+    p: Path, raw: dict[str, list[dict]], notes: list[str]
+) -> dict[str, pd.DataFrame]:
+    """The attitude frame (rad, yaw wrapped to +-pi) with body and Euler rates.
+
+    Body rates come from the first IMU's gyro, interpolated on the ATT times; without IMU
+    messages they are derived by differentiating ATT (with a note).
+    """
     d2r = math.pi / 180.0
     att = _df(
         raw.get("ATT", []),
         {"roll": "Roll", "pitch": "Pitch", "yaw": "Yaw"},
         {"roll": d2r, "pitch": d2r, "yaw": d2r},
     )
-    if len(att):
-        att["yaw"] = (att["yaw"] + math.pi) % (2 * math.pi) - math.pi
-        imu = _df(_instance0(raw.get("IMU", [])), {"p": "GyrX", "q": "GyrY", "r": "GyrZ"})
-        if len(imu) > 1:
-            for new, old in (
-                ("rollspeed", "p"),
-                ("pitchspeed", "q"),
-                ("yawspeed", "r"),
-            ):
-                att[new] = np.interp(att.index, imu.index, imu[old])
-        else:
-            notes.append(f"{p.name}: no IMU messages; body rates derived by differentiating ATT")
-            att = _body_rates_from_angles(att)
-        frames["attitude"] = _euler_rates(att)
+    if not len(att):
+        return {}
+    att["yaw"] = (att["yaw"] + math.pi) % (2 * math.pi) - math.pi
+    imu = _df(_instance0(raw.get("IMU", [])), {"p": "GyrX", "q": "GyrY", "r": "GyrZ"})
+    if len(imu) > 1:
+        for new, old in (
+            ("rollspeed", "p"),
+            ("pitchspeed", "q"),
+            ("yawspeed", "r"),
+        ):
+            att[new] = np.interp(att.index, imu.index, imu[old])
+    else:
+        notes.append(f"{p.name}: no IMU messages; body rates derived by differentiating ATT")
+        att = _body_rates_from_angles(att)
+    return {"attitude": _euler_rates(att)}
+
+
+def _dataflash_position_speed(raw: dict[str, list[dict]]) -> dict[str, pd.DataFrame]:
+    """The position, groundspeed and airspeed frames.
+
+    Position from POS, else the first GPS (3D fixes when there are any); groundspeed from
+    that GPS; airspeed from the first ARSP sensor, else CTUN.
+    """
+    frames: dict[str, pd.DataFrame] = {}
     pos = _df(
         raw.get("POS", []),
         {"lat": "Lat", "lon": "Lng", "alt": "Alt", "relative_alt": "RelHomeAlt"},
@@ -1046,6 +1171,16 @@ def _build_dataflash(
         arsp = _df(raw.get("CTUN", []), {"airspeed": "Aspd"})
     if len(arsp):
         frames["airspeed"] = arsp
+    return frames
+
+
+def _dataflash_aux_frames(raw: dict[str, list[dict]]) -> dict[str, pd.DataFrame]:
+    """The height above ground, servo, sideslip, navigation and text frames.
+
+    From TERR / the first RFND, RCOU (every ``C<n>`` channel of the first message), AOA (to
+    rad), NTUN and MSG (severity 6); a frame without rows is left out.
+    """
+    frames: dict[str, pd.DataFrame] = {}
     ter = _df(raw.get("TERR", []), {"terrain": "CHeight", "terrain_height": "TerrH"})
     rng = _df(_instance0(raw.get("RFND", []), "Instance"), {"rangefinder": "Dist"})
     frames.update(_agl(ter, rng))
@@ -1053,6 +1188,7 @@ def _build_dataflash(
     if rcou:
         ncols = max(int(k[1:]) for k in rcou[0] if k.startswith("C") and k[1:].isdigit())
         frames["servos"] = _df(rcou, {f"servo{i}": f"C{i}" for i in range(1, ncols + 1)})
+    d2r = math.pi / 180.0
     aoa = _df(raw.get("AOA", []), {"aoa": "AOA", "ssa": "SSA"}, {"aoa": d2r, "ssa": d2r})
     if len(aoa):
         frames["sideslip"] = aoa
@@ -1073,20 +1209,27 @@ def _build_dataflash(
             {"severity": 6, "text": [r["Message"] for r in msgs]},
             index=pd.Index([r["_t"] for r in msgs], name="t_s"),
         )
+    return frames
+
+
+def _dataflash_firmware(raw: dict[str, list[dict]]) -> str | None:
+    """The firmware string: the last VER ``FWS``, else the first MSG naming a firmware."""
     firmware = None
     for r in raw.get("VER", []):
         firmware = str(r.get("FWS") or "") or None
     if firmware is None:
-        for r in msgs:
+        for r in raw.get("MSG", []):
             text = str(r["Message"])
             if text.startswith(
                 ("ArduPlane", "ArduCopter", "ArduRover", "ArduSub", "Rover", "Blimp")
             ):
                 firmware = text
                 break
-    params: dict[str, float] = {}
-    for r in raw.get("PARM", []):
-        params[str(r["Name"])] = float(r["Value"])
+    return firmware
+
+
+def _dataflash_mission_rows(raw: dict[str, list[dict]]) -> list[dict]:
+    """The mission items from CMD, by sequence number (the last of each number wins)."""
     items: dict[int, dict] = {}
     for r in raw.get("CMD", []):
         items[int(r["CNum"])] = {
@@ -1099,12 +1242,22 @@ def _build_dataflash(
             **{f"param{k}": float(r[f"Prm{k}"]) for k in range(1, 5)},
             "_t": r["_t"],
         }
-    mission_rows = [items[k] for k in sorted(items)]
-    home_cands = []
-    org = [r for r in raw.get("ORGN", []) if int(r.get("Type", 0)) == 1]
-    if org:
-        r = org[-1]
-        home_cands.append(("ORGN (AHRS home)", (float(r["Lat"]), float(r["Lng"]), float(r["Alt"]))))
+    return [items[k] for k in sorted(items)]
+
+
+def _dataflash_modes(
+    p: Path,
+    mavutil: Any,
+    raw: dict[str, list[dict]],
+    frames: dict[str, pd.DataFrame],
+    firmware: str | None,
+    notes: list[str],
+) -> pd.DataFrame:
+    """Flight-mode intervals from MODE, named as ArduPlane modes.
+
+    Notes when the firmware is known not to be ArduPlane; the last interval ends at the
+    last time in ``frames``.
+    """
     t_end = max((float(f.index.max()) for f in frames.values() if len(f)), default=0.0)
     md = raw.get("MODE", [])
     times = np.asarray([r["_t"] for r in md])
@@ -1114,7 +1267,33 @@ def _build_dataflash(
         notes.append(
             f"{p.name}: firmware {firmware!r} is not ArduPlane; mode names assume ArduPlane"
         )
-    modes = _mode_intervals(times, nums, names, t_end)
+    return _mode_intervals(times, nums, names, t_end)
+
+
+def _build_dataflash(
+    p: Path,
+    raw: dict[str, list[dict]],
+    counts: Counter,
+    notes: list[str],
+    servo_functions: Mapping[int, int | str] | None,
+    throws_deg: Mapping[str, float] | float | None,
+    home: tuple[float, float, float] | None,
+) -> FlightLog:
+    mavutil = _mavutil()
+    frames = _dataflash_attitude(p, raw, notes)
+    frames.update(_dataflash_position_speed(raw))
+    frames.update(_dataflash_aux_frames(raw))
+    firmware = _dataflash_firmware(raw)
+    params: dict[str, float] = {}
+    for r in raw.get("PARM", []):
+        params[str(r["Name"])] = float(r["Value"])
+    mission_rows = _dataflash_mission_rows(raw)
+    home_cands = []
+    org = [r for r in raw.get("ORGN", []) if int(r.get("Type", 0)) == 1]
+    if org:
+        r = org[-1]
+        home_cands.append(("ORGN (AHRS home)", (float(r["Lat"]), float(r["Lng"]), float(r["Alt"]))))
+    modes = _dataflash_modes(p, mavutil, raw, frames, firmware, notes)
     return _finish(
         p,
         frames,
