@@ -315,10 +315,8 @@ pub fn synthesize<'py>(
 ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
     let map = |e| PyErr::from(crate::errors::BindError(e));
     let d = Dynamics::new(aircraft.inner.clone(), 0.01).map_err(map)?;
-    let t = wingslevel::trim(&d, va, 0.0, f64::INFINITY).map_err(map)?;
-    let lin = LinearModel::new(&d, &t);
     let spec = autopilot.map(|a| a.inner.design).unwrap_or_default();
-    let gs = design::synthesize(&lin, &spec, d.params().air.g).map_err(map)?;
+    let (_, _, gs) = design::synthesize_at(&d, va, &spec).map_err(map)?;
     let out = pyo3::types::PyDict::new(py);
     let pd = |g: design::PdGains| [("kp", g.kp), ("kd", g.kd)];
     let pi = |g: design::PiGains| [("kp", g.kp), ("ki", g.ki)];

@@ -288,14 +288,12 @@ fn build(
     follower: Follower,
     cfg: EnvConfig,
 ) -> BindResult<SurveyEnv> {
-    let dynm = aircraft.model(dt)?;
-    let ap = autopilot.build(&dynm, plan.inner.airspeed_mps)?;
     let w = match wind {
         Some(w) => w.inner.clone(),
         None => WindModel::calm(),
     };
-    let manager = plan.feasible_manager(autopilot.inner.config.phi_max, aircraft.inner.air.g)?;
-    let sim = Simulator::new(dynm, ap, manager, follower, w, 0)?;
+    let dynm = aircraft.model(dt)?;
+    let sim = Simulator::designed(dynm, &autopilot.inner, &plan.inner, follower, w, 0)?;
     Ok(SurveyEnv::new(sim, cfg)?)
 }
 

@@ -210,13 +210,6 @@ pub fn survey_spec(
     Ok(spec)
 }
 
-impl PyAutopilotSpec {
-    /// The core's autopilot of this specification for `dynm` at airspeed `va`.
-    pub(crate) fn build(&self, dynm: &Dynamics, va: f64) -> wingslevel::Result<Autopilot> {
-        Autopilot::design_spec(dynm, va, &self.inner)
-    }
-}
-
 #[pymethods]
 impl PyAutopilotSpec {
     /// Display name (AOTC, RATC, blended(kappa=...)).
@@ -243,7 +236,7 @@ impl PyAutopilotSpec {
         va: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
         let d = Dynamics::new(aircraft.inner.clone(), 0.01).map_err(BindError)?;
-        let ap = self.build(&d, va).map_err(BindError)?;
+        let ap = Autopilot::design_spec(&d, va, &self.inner).map_err(BindError)?;
         let out = PyDict::new(py);
         for (k, v) in ap.gains().named() {
             out.set_item(k, v)?;

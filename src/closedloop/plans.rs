@@ -29,16 +29,6 @@ pub struct PyPlan {
     pub ctor: Ctor,
 }
 
-impl PyPlan {
-    /// The plan's path manager, its turns checked against the bank limit `phi_max` (rad)
-    /// of the autopilot that flies it at the plan's airspeed, gravity `g` (m/s^2).
-    pub fn feasible_manager(&self, phi_max: f64, g: f64) -> wingslevel::Result<PathManager> {
-        let manager = PathManager::new(&self.inner)?;
-        wingslevel::feasibility::check_turns(&manager, self.inner.airspeed_mps, phi_max, g)?;
-        Ok(manager)
-    }
-}
-
 #[pymethods]
 impl PyPlan {
     /// What kind of plan this is.

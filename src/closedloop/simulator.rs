@@ -9,6 +9,7 @@ use crate::errors::{BindError, BindResult};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use wingslevel::autopilot::Autopilot;
 use wingslevel::guidance::{Follower, PathManager};
 use wingslevel::sim::{COMMAND_NAMES, History, RunEnd, Simulator};
 use wingslevel::wind::WindModel;
@@ -147,8 +148,6 @@ impl PySimulator {
         sensors: Option<&Bound<'_, PyAny>>,
         actuators: Option<&crate::sensors::PyActuators>,
     ) -> BindResult<Self> {
-        let dynm = aircraft.model(dt)?;
-        let ap = autopilot.build(&dynm, plan.inner.airspeed_mps)?;
         let mut f = Follower::default();
         if let Some(v) = chi_inf {
             f.chi_inf = v;
@@ -164,10 +163,9 @@ impl PySimulator {
             Some(w) => (w.inner.clone(), w.seed),
             None => (WindModel::calm(), 0),
         };
-        let manager =
-            plan.feasible_manager(autopilot.inner.config.phi_max, aircraft.inner.air.g)?;
         let seed = seed.unwrap_or(wseed);
-        let mut sim = Simulator::new(dynm, ap, manager, f, w, seed)?;
+        let dynm = aircraft.model(dt)?;
+        let mut sim = Simulator::designed(dynm, &autopilot.inner, &plan.inner, f, w, seed)?;
         if let Some(s) = sensors {
             sim.set_sensors(crate::sensors::suite_of(s)?)?;
         }
@@ -315,7 +313,7 @@ impl PySimulator {
         carry_states: bool,
     ) -> BindResult<()> {
         let va = va.unwrap_or_else(|| self.inner.manager().command().va_c);
-        let ap = autopilot.build(self.inner.dynamics(), va)?;
+        let ap = Autopilot::design_spec(self.inner.dynamics(), va, &autopilot.inner)?;
         self.inner.set_autopilot(ap, carry_states);
         self.autopilot_name = autopilot.name.clone();
         Ok(())

@@ -5,8 +5,10 @@
 //! the paper's eq:gen61c (RATC heading), Beard & McLain ch. 6 (roll, course, sideslip, pitch,
 //! altitude, airspeed).
 
+use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
 use crate::linear::LinearModel;
+use crate::trim::{Trim, trim};
 use nalgebra::Complex;
 
 /// A second-order design target.
@@ -351,6 +353,20 @@ pub struct GainSet {
     pub altitude: LoopDesign<PiGains>,
     /// Airspeed PI (throttle).
     pub airspeed: LoopDesign<PiGains>,
+}
+
+/// The design at airspeed `va`: `dynm` trimmed straight and level there, linearised, and
+/// every loop synthesised from `spec` ([`synthesize`]). Returns the trim, the linear
+/// model and the gains (what [`crate::autopilot::Autopilot::design_spec`] builds on).
+pub fn synthesize_at(
+    dynm: &Dynamics,
+    va: f64,
+    spec: &DesignSpec,
+) -> Result<(Trim, LinearModel, GainSet)> {
+    let t = trim(dynm, va, 0.0, f64::INFINITY)?;
+    let lin = LinearModel::new(dynm, &t);
+    let gs = synthesize(&lin, spec, dynm.params().air.g)?;
+    Ok((t, lin, gs))
 }
 
 /// Synthesise every loop from `lin` (at airspeed `lin.va`, no wind so Vg = Va).

@@ -31,14 +31,13 @@ pub use slew::SlewConfig;
 pub use spec::AutopilotSpec;
 pub use survey::{SurveyConfig, SurveyEvent, SurveyEventKind};
 
-use crate::design::{DesignSpec, synthesize};
+use crate::design::DesignSpec;
 use crate::dynamics::{AirData, Dynamics};
 use crate::error::{Error, Result};
 use crate::lane::lanes_of;
-use crate::linear::LinearModel;
 use crate::params::AircraftParams;
 use crate::state::{self, State};
-use crate::trim::{Trim, trim};
+use crate::trim::Trim;
 use law::{Heading, LawSettings, LawState};
 use longitudinal::{LonLimits, LonTrim};
 use nalgebra::Vector3;
@@ -313,17 +312,16 @@ impl Autopilot {
         self.segment = (index, imaging_line);
     }
 
-    /// Trim at `va` (straight and level), linearise, synthesise every loop from `spec`.
+    /// Trim at `va` (straight and level), linearise, synthesise every loop from `spec`:
+    /// [`Autopilot::design_spec`] of the specification with these targets and settings
+    /// (no explicit gains, no roll integrator, no survey supervisor).
     pub fn design(
         dynm: &Dynamics,
         va: f64,
         spec: &DesignSpec,
         cfg: AutopilotConfig,
     ) -> Result<Self> {
-        let t = trim(dynm, va, 0.0, f64::INFINITY)?;
-        let lin = LinearModel::new(dynm, &t);
-        let gs = synthesize(&lin, spec, dynm.params().air.g)?;
-        Self::new(Gains::from_design(&gs, lin.a_psi2), cfg, dynm.params(), &t)
+        Self::design_spec(dynm, va, &AutopilotSpec::new(cfg, *spec, None, 0.0)?)
     }
 
     /// The gains in use.

@@ -4,10 +4,9 @@
 //! The Python binding only converts arguments into one.
 
 use super::{AotcRudder, Autopilot, AutopilotConfig, Gains, SurveyConfig};
-use crate::design::{DesignSpec, synthesize};
+use crate::design::{DesignSpec, synthesize_at};
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
-use crate::linear::LinearModel;
 use crate::trim::trim;
 
 impl AotcRudder {
@@ -132,15 +131,13 @@ impl Autopilot {
     /// (straight and level), with the explicit gains or gains synthesised from the design
     /// targets (plus `roll_ki`), and the survey supervisor if any.
     pub fn design_spec(dynm: &Dynamics, va: f64, spec: &AutopilotSpec) -> Result<Self> {
-        let t = trim(dynm, va, 0.0, f64::INFINITY)?;
-        let gains = match spec.gains {
-            Some(g) => g,
+        let (t, gains) = match spec.gains {
+            Some(g) => (trim(dynm, va, 0.0, f64::INFINITY)?, g),
             None => {
-                let lin = LinearModel::new(dynm, &t);
-                let gs = synthesize(&lin, &spec.design, dynm.params().air.g)?;
+                let (t, lin, gs) = synthesize_at(dynm, va, &spec.design)?;
                 let mut g = Gains::from_design(&gs, lin.a_psi2);
                 g.roll_ki = spec.roll_ki;
-                g
+                (t, g)
             }
         };
         let ap = Autopilot::new(gains, spec.config, dynm.params(), &t)?;

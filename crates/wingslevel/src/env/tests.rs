@@ -6,7 +6,7 @@ use crate::autopilot::AutopilotConfig;
 use crate::guidance::Follower;
 use crate::guidance::plans::Rectangle;
 use crate::params::AircraftParams;
-use crate::test_fixtures::{designed_sim, light_gusts, thread_pool, west_wind};
+use crate::test_fixtures::{designed_sim, light_gusts, thread_pool};
 
 fn env(mode: ActionMode) -> SurveyEnv {
     let plan = Rectangle::default().plan().unwrap();

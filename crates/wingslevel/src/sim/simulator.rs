@@ -8,10 +8,10 @@ use super::run_loop::{RunEnd, RunLoop};
 use super::start::start_state_in_wind;
 use super::step::StepCache;
 use crate::actuators::{ActuatorConfig, Actuators};
-use crate::autopilot::{Autopilot, Gains};
+use crate::autopilot::{Autopilot, AutopilotSpec, Gains};
 use crate::dynamics::Dynamics;
 use crate::error::Result;
-use crate::guidance::{Follower, FollowerCache, PathManager};
+use crate::guidance::{Follower, FollowerCache, PathManager, Plan};
 use crate::sensing::Sensing;
 use crate::sensors::{SensorConfig, SensorSuite};
 use crate::state::{self, Inputs, State};
@@ -80,6 +80,31 @@ impl Simulator {
         };
         s.reset(seed, None)?;
         Ok(s)
+    }
+
+    /// A simulator of `dynamics` flying `plan` with the autopilot of `spec` designed for it
+    /// at the plan's airspeed ([`Autopilot::design_spec`]), once the plan's turns are
+    /// known to be flyable within the autopilot's bank limit
+    /// ([`crate::feasibility::check_turns`]: an error naming the radius otherwise); then as
+    /// [`Simulator::new`].
+    pub fn designed(
+        dynamics: impl Into<Arc<Dynamics>>,
+        spec: &AutopilotSpec,
+        plan: &Plan,
+        follower: Follower,
+        wind: WindModel,
+        seed: u64,
+    ) -> Result<Self> {
+        let dynamics = dynamics.into();
+        let autopilot = Autopilot::design_spec(&dynamics, plan.airspeed_mps, spec)?;
+        let manager = PathManager::new(plan)?;
+        crate::feasibility::check_turns(
+            &manager,
+            plan.airspeed_mps,
+            spec.config.phi_max,
+            dynamics.params().air.g,
+        )?;
+        Simulator::new(dynamics, autopilot, manager, follower, wind, seed)
     }
 
     /// Restart: plan, autopilot and wind reset, gusts reseeded, state at the plan start

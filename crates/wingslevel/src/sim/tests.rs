@@ -619,3 +619,44 @@ mod sensors {
         assert!(covariance_bits(&single[0]).is_some() && covariance_bits(&single[4]).is_none());
     }
 }
+
+/// `Simulator::designed` is the hand assembly (autopilot designed at the plan's airspeed,
+/// manager of the plan) bit for bit, and refuses a turn tighter than the bank limit allows,
+/// naming the plan keyword.
+#[test]
+fn a_designed_simulator_is_the_hand_assembly_and_refuses_infeasible_turns() {
+    use crate::autopilot::{AutopilotConfig, AutopilotSpec};
+    use crate::design::DesignSpec;
+    use crate::dynamics::Dynamics;
+    use crate::guidance::Follower;
+    use crate::guidance::plans::Circle;
+    use crate::params::AircraftParams;
+
+    let plan = Circle::default().plan().unwrap();
+    let cfg = AutopilotConfig::ratc();
+    let mut hand = designed_sim(0.01, cfg, &plan, light_gusts(3), 3);
+    let spec = AutopilotSpec::new(cfg, DesignSpec::default(), None, 0.0).unwrap();
+    let d = Dynamics::new(AircraftParams::aerosonde(), 0.01).unwrap();
+    let mut built = Simulator::designed(
+        d.clone(),
+        &spec,
+        &plan,
+        Follower::default(),
+        light_gusts(3),
+        3,
+    )
+    .unwrap();
+    let (a, _) = hand.run(2.0, false, 1).unwrap();
+    let (b, _) = built.run(2.0, false, 1).unwrap();
+    assert_eq!(history_bits(&a), history_bits(&b));
+    let tight = Circle {
+        radius_m: 5.0,
+        ..Circle::default()
+    }
+    .plan()
+    .unwrap();
+    let e = Simulator::designed(d, &spec, &tight, Follower::default(), WindModel::calm(), 0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`radius_m`"), "{e}");
+}
