@@ -168,6 +168,15 @@ def test_history_columns_are_the_first_fields_of_flight_result() -> None:
     assert len(conventions.STATE_NAMES) == 13
 
 
+def test_estimate_columns_are_fields_of_flight_result() -> None:
+    import dataclasses
+
+    names = {f.name for f in dataclasses.fields(wl.FlightResult)}
+    assert set(conventions.ESTIMATE_COLUMNS) <= names
+    assert len(conventions.ESTIMATE_COLUMNS) == 6
+    assert all(c.startswith("est_") for c in conventions.ESTIMATE_COLUMNS)
+
+
 def test_sign_convention_default_and_labels() -> None:
     for fn in (
         wl.FlightResult.image_error,

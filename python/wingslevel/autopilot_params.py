@@ -53,6 +53,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from wingslevel import autopilots
+from wingslevel._core import Aircraft, synthesize
 from wingslevel.errors import ParameterError
 
 __all__ = [
@@ -538,12 +540,10 @@ def _kappa(scheme: str) -> float:
 
 
 def _designed(args: argparse.Namespace) -> tuple[dict[str, float], dict, dict[str, float], str]:
-    import wingslevel as wl
-
     kappa = _kappa(args.scheme)
-    ac = wl.Aircraft.preset(args.aircraft)
-    spec = wl.autopilots.blended(kappa, aotc_rudder=args.aotc_rudder)
-    design = wl.synthesize(ac, args.va, spec)
+    ac = Aircraft.preset(args.aircraft)
+    spec = autopilots.blended(kappa, aotc_rudder=args.aotc_rudder)
+    design = synthesize(ac, args.va, spec)
     lim = ac.to_dict()["limits"]
     throws = {s: args.throw or math.degrees(lim[f"delta_{s[0]}_max"]) for s in _SURFACES}
     return dict(spec.gains(ac, args.va)), design, throws, "simulation"

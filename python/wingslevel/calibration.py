@@ -103,8 +103,10 @@ import numpy as np
 import pandas as pd
 
 from wingslevel import _core
+from wingslevel.compare import MAIN_SEGMENTS, flight_table, fly, paper_tables, ratio_table
 from wingslevel.errors import ParameterError
-from wingslevel.profiles import Profile
+from wingslevel.profiles import Profile, data_dir
+from wingslevel.sim import Simulator
 
 __all__ = [
     "PARAMETERS",
@@ -191,8 +193,6 @@ def geometry_rule(paper: pd.DataFrame | None = None) -> dict[int, dict[str, floa
         Flight to plan keys (``side_m`` / ``fillet_radius_m``, ``radius_m``, ``length_m`` /
         ``width_m`` / ``fillet_radius_m``).
     """
-    from wingslevel.compare import paper_tables
-
     p = paper_tables() if paper is None else paper
     out: dict[int, dict[str, float]] = {}
     for fl, segs in ((1, ("first_half", "second_half")), (2, ("whole",)), (3, ("whole",))):
@@ -300,8 +300,6 @@ def paper_profiles(
 
 def _roll_kp(profile: Profile, scheme: str) -> float:
     """The roll loop's proportional gain that ``scheme`` of ``profile`` synthesises."""
-    from wingslevel.sim import Simulator
-
     return float(Simulator.from_profile(profile, scheme).gains()["roll_kp"])
 
 
@@ -332,8 +330,6 @@ def _objective_terms(
     per_seed: pd.DataFrame, flights: Sequence[int]
 ) -> tuple[np.ndarray, list[str]]:
     """Weighted log residuals of the cells and of the ratios of ``flights``."""
-    from wingslevel.compare import flight_table, ratio_table
-
     r1, n1 = _residuals(flight_table(per_seed), flights)
     r2, n2 = _ratio_residuals(ratio_table(per_seed), flights)
     return np.concatenate([r1, r2]), n1 + n2
@@ -341,8 +337,6 @@ def _objective_terms(
 
 def _ratio_residuals(ratios: pd.DataFrame, flights: Sequence[int]) -> tuple[np.ndarray, list[str]]:
     """Weighted log residuals of the AOTC / RATC ratios of the main segments of ``flights``."""
-    from wingslevel.compare import MAIN_SEGMENTS
-
     res = []
     names = []
     for fl, seg in MAIN_SEGMENTS:
@@ -357,8 +351,6 @@ def _ratio_residuals(ratios: pd.DataFrame, flights: Sequence[int]) -> tuple[np.n
 
 def _residuals(table: pd.DataFrame, flights: Sequence[int]) -> tuple[np.ndarray, list[str]]:
     """Weighted log residuals of the objective cells of ``flights``."""
-    from wingslevel.compare import MAIN_SEGMENTS
-
     res = []
     names = []
     for fl, seg in MAIN_SEGMENTS:
@@ -432,8 +424,6 @@ def _fit(
 ) -> tuple[dict[str, float], float, int, Callable[[np.ndarray], float]]:
     """Nelder-Mead on the unit box of :data:`PARAMETERS` (scipy.optimize.minimize)."""
     from scipy.optimize import minimize
-
-    from wingslevel.compare import fly
 
     lo = np.array([p.lo for p in PARAMETERS])
     hi = np.array([p.hi for p in PARAMETERS])
@@ -519,8 +509,6 @@ def calibrate(
     -------
     CalibrationResult
     """
-    from wingslevel.compare import flight_table, fly
-
     if budget < 1:
         raise ParameterError(f"`budget` must be >= 1 evaluation, got {budget}")
     if not list(seeds):
@@ -568,8 +556,6 @@ def calibrate(
             loo_values[held] = v
             prof = [p for p in paper_profiles(v, seeds) if p.flight == held]
             ps, _, _, _ = fly(prof, seeds)
-            from wingslevel.compare import ratio_table
-
             tb = flight_table(ps)
             for _, row in tb.iterrows():
                 for q in ("img150_rms_m", "img450_rms_m", "roll_rms_deg", "lat_std_m"):
@@ -798,8 +784,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     print(format_result(res))
     if a.write or a.out is not None:
-        from wingslevel.profiles import data_dir
-
         root = a.out if a.out is not None else data_dir() / "paper"
         args = list(sys.argv[1:] if argv is None else argv)
         files = write_profiles(res.profiles, res, root, " ".join(["wingslevel calibrate", *args]))

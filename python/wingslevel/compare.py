@@ -27,11 +27,13 @@ import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
-import wingslevel as wl
+from wingslevel import _core
+from wingslevel._core import Aircraft, Plan
 from wingslevel.conventions import renamed
+from wingslevel.errors import ParameterError, WingslevelError
 from wingslevel.profiles import Profile, load_set
-from wingslevel.profiles.build import airframe_description, gust_scale, lap_time
-from wingslevel.sim import FlightResult
+from wingslevel.profiles.build import airframe_description, gust_scale, lap_time, plan_for
+from wingslevel.sim import FlightResult, Simulator, run_batch
 
 __all__ = [
     "CONVENTION",
@@ -206,7 +208,7 @@ def _row(
     """Row statistics of one source (lateral error positive right, roll, sideslip, rad), in
     the paper's convention: the one flight-table row of the Rust core
     (``wingslevel._core.flight_table``) without its sample count."""
-    (row,) = wl._core.flight_table(
+    (row,) = _core.flight_table(
         lat_r, phi, beta_cg, [float(h) for h in agl_m], [np.arange(len(lat_r))], "paper"
     )
     return {k: float(v) for k, v in row.items() if k != "n"}
@@ -303,13 +305,13 @@ def _finished(r: FlightResult, profile: Profile) -> bool:
 
 
 def _run_by_duration(
-    sims: Sequence[wl.Simulator], durations: Sequence[float], progress: bool
+    sims: Sequence[Simulator], durations: Sequence[float], progress: bool
 ) -> list[FlightResult]:
     """Fly each simulator for its duration: one batch per distinct duration."""
     results: list[FlightResult | None] = [None] * len(sims)
     for d in sorted(set(durations)):
         idx = [i for i, x in enumerate(durations) if x == d]
-        out = wl.run_batch([sims[i] for i in idx], d, until_plan_end=False, progress=progress)
+        out = run_batch([sims[i] for i in idx], d, until_plan_end=False, progress=progress)
         for i, r in zip(idx, out, strict=True):
             results[i] = r
     done = [r for r in results if r is not None]
@@ -352,7 +354,7 @@ class CompareResult:
     ratios: pd.DataFrame
     agreement: pd.DataFrame
     flights: dict[int, list[FlightResult]]
-    plans: dict[int, wl.Plan]
+    plans: dict[int, Plan]
     profiles: dict[int, Profile]
     windows: dict[int, tuple[float, float]]
     warnings: list[str] = field(default_factory=list)
@@ -383,7 +385,7 @@ def fly(
     jobs = []
     for p in profiles:
         if p.flight not in (1, 2, 3):
-            raise wl.ParameterError(
+            raise ParameterError(
                 f"profile {p.name!r}: `paper.flight` must be 1, 2 or 3 to be compared"
             )
         ss = list(p["run"]["seeds"] if seeds is None else seeds)
@@ -391,9 +393,9 @@ def fly(
             for s in ss:
                 jobs.append((p, c.upper(), int(s)))
 
-    def sim(job: tuple[Profile, str, int]) -> wl.Simulator:
+    def sim(job: tuple[Profile, str, int]) -> Simulator:
         p, c, s = job
-        return wl.Simulator.from_profile(p.replace(**{"run.seed": s}), c.lower())
+        return Simulator.from_profile(p.replace(**{"run.seed": s}), c.lower())
 
     # First pass: just past the nominal laps (FIRST_PASS_LAPS). A flight is deterministic
     # by seed, so a flight that has not finished its laps is flown again from the start
@@ -637,7 +639,7 @@ def run_compare(
         list(profile) if isinstance(profile, list | tuple) else load_set(profile)  # type: ignore[arg-type]
     )
     if seeds is not None and not list(seeds):
-        raise wl.ParameterError("`seeds` must name at least one seed")
+        raise ParameterError("`seeds` must name at least one seed")
     upd: dict[str, Any] = {}
     if wind_mps is not None:
         upd["wind.speed_mps"] = float(wind_mps)
@@ -649,7 +651,7 @@ def run_compare(
         profs = [p.replace(**upd) for p in profs]
     flights_seen = [p.flight for p in profs]
     if len(set(flights_seen)) != len(flights_seen):
-        raise wl.ParameterError(f"profiles must be distinct flights, got {flights_seen}")
+        raise ParameterError(f"profiles must be distinct flights, got {flights_seen}")
     show = sys.stderr.isatty() if progress is None else progress
     t0 = time.perf_counter()
     per_seed, flights, windows, warnings = fly(profs, seeds, show)
@@ -663,7 +665,7 @@ def run_compare(
         ratios,
         agreement(table, ratios),
         flights,
-        {p.flight: wl.profiles.plan_for(p) for p in profs},
+        {p.flight: plan_for(p) for p in profs},
         {p.flight: p for p in profs},
         windows,
         warnings,
@@ -891,7 +893,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--seeds", type=int, default=None, help="number of gust seeds (1..N)")
     ap.add_argument("--wind", type=float, default=None, help="override wind speed, m/s")
     ap.add_argument("--gusts", default=None, help="override gusts: a name or a scale")
-    ap.add_argument("--aircraft", default=None, choices=wl.Aircraft.presets())
+    ap.add_argument("--aircraft", default=None, choices=Aircraft.presets())
     ap.add_argument("--no-figures", action="store_true", help="CSV and text only")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     a = ap.parse_args(argv)
@@ -912,7 +914,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             gusts=gusts,
             aircraft=a.aircraft,
         )
-    except wl.WingslevelError as e:
+    except WingslevelError as e:
         print(f"wingslevel compare: {e}", file=sys.stderr)
         return 2
     print(format_tables(res))

@@ -69,7 +69,8 @@ State and history layout
 ------------------------
 :data:`STATE_NAMES`: the 13 state columns ``(p_n, p_e, p_d, u, v, w, e0, e1, e2, e3, p,
 q, r)`` of every state array; :data:`INPUT_NAMES`: ``(delta_e, delta_a, delta_r,
-delta_t)``; :data:`HISTORY_COLUMNS`: the 13 history arrays of a flight.
+delta_t)``; :data:`HISTORY_COLUMNS`: the 13 history arrays of a flight;
+:data:`ESTIMATE_COLUMNS`: the 6 estimated arrays (the truth when flown without sensors).
 
 Renames
 -------
@@ -89,6 +90,7 @@ from wingslevel.errors import ParameterError
 
 __all__ = [
     "DEFAULT_CONVENTION",
+    "ESTIMATE_COLUMNS",
     "HISTORY_COLUMNS",
     "INPUT_NAMES",
     "KIND_NAMES",
@@ -147,6 +149,20 @@ HISTORY_COLUMNS: tuple[str, ...] = (
     "kind",
     "lateral_error",
     "wind_ned",
+)
+
+#: The 6 estimated columns of a flight (:class:`wingslevel.FlightResult`): what the autopilot
+#: flew on, as the core returns them for a flight with sensors. Without sensors each is the
+#: truth: ``est_position`` the position columns of ``state``, the others the history
+#: column without ``est_``. ``beta_est`` (the paper's sideslip estimate, course minus
+#: heading) is not among them: every flight has it.
+ESTIMATE_COLUMNS: tuple[str, ...] = (
+    "est_euler",
+    "est_chi",
+    "est_position",
+    "est_va",
+    "est_beta",
+    "est_lateral_error",
 )
 
 #: The 4 control inputs: elevator, aileron, rudder (rad), throttle (0..1).

@@ -7,6 +7,7 @@ Rust; Python sets a run up and reads whole arrays back.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal
@@ -18,6 +19,7 @@ from wingslevel import _core, plots
 from wingslevel._core import Actuators, Aircraft, AutopilotSpec, Plan, Sensors, Wind
 from wingslevel.conventions import (
     DEFAULT_CONVENTION,
+    ESTIMATE_COLUMNS,
     HISTORY_COLUMNS,
     INPUT_NAMES,
     KIND_NAMES,
@@ -115,18 +117,13 @@ class FlightResult:
     events: list[dict[str, Any]] = field(default_factory=list)
 
     def __post_init__(self) -> None:
-        # Without sensors the estimate is the truth.
         if self.est_euler is None:
-            self.est_euler = self.euler
-            self.est_chi = self.chi
-            self.est_position = self.state[:, :3]
-            self.est_va = self.va
-            self.est_beta = self.beta
+            for name in ESTIMATE_COLUMNS:
+                setattr(self, name, _truth_as_estimate(name, functools.partial(getattr, self)))
             if self.beta_est is None:
                 # Only for a result built by hand: the simulator's results carry the
                 # column, computed in Rust (``wrap_pi(chi - psi)``, as with sensors).
                 self.beta_est = np.angle(np.exp(1j * (self.chi - self.euler[:, 2])))
-            self.est_lateral_error = self.lateral_error
 
     def __repr__(self) -> str:
         """A one-line summary (not the arrays)."""
@@ -149,14 +146,9 @@ class FlightResult:
         # stepping loop builds one result per call.
         f = {k: d[k] for k in _CORE_FIELDS}
         if "est_euler" in d:
-            f.update({k: d[k] for k in _EST_FIELDS})
-        else:  # without sensors the estimate is the truth
-            f["est_euler"] = f["euler"]
-            f["est_chi"] = f["chi"]
-            f["est_position"] = f["state"][:, :3]
-            f["est_va"] = f["va"]
-            f["est_beta"] = f["beta"]
-            f["est_lateral_error"] = f["lateral_error"]
+            f.update({k: d[k] for k in ESTIMATE_COLUMNS})
+        else:
+            f.update({k: _truth_as_estimate(k, f.__getitem__) for k in ESTIMATE_COLUMNS})
         f["autopilot"] = autopilot
         f["plan"] = plan
         f["aircraft"] = aircraft
@@ -532,7 +524,9 @@ class Simulator:
         -------
         Simulator
         """
-        from wingslevel.profiles import build_simulator
+        # the one import that stays late: profiles.build imports this module for
+        # build_simulator (see tests/test_import_graph.py)
+        from wingslevel.profiles.build import build_simulator
 
         return build_simulator(profile, scheme, plan)
 
@@ -860,15 +854,15 @@ def _flights(
 
 #: The fields of a result that come as they are from a history dict of ``_core``.
 _CORE_FIELDS = (*HISTORY_COLUMNS, "end", "command_names", "beta_est")
-#: The estimated columns of a history dict of a flight with sensors.
-_EST_FIELDS = (
-    "est_euler",
-    "est_chi",
-    "est_position",
-    "est_va",
-    "est_beta",
-    "est_lateral_error",
-)
+
+
+def _truth_as_estimate(name: str, true: Callable[[str], Any]) -> Any:
+    """Estimated column ``name`` (:data:`~wingslevel.conventions.ESTIMATE_COLUMNS`) of a
+    flight without sensors, where the estimate is the truth; ``true(field)`` reads a true
+    field of the flight (``euler``, ``state``, ...)."""
+    if name == "est_position":
+        return true("state")[:, :3]
+    return true(name.removeprefix("est_"))
 
 
 class _Stack:
@@ -894,7 +888,9 @@ class _Stack:
     )
 
     def __init__(self, out: dict[str, Any], segments: list[list[dict[str, Any]]]) -> None:
-        self.columns = {k: out[k] for k in (*HISTORY_COLUMNS, "beta_est", *_EST_FIELDS) if k in out}
+        self.columns = {
+            k: out[k] for k in (*HISTORY_COLUMNS, "beta_est", *ESTIMATE_COLUMNS) if k in out
+        }
         self.has_est = "est_euler" in out
         self.offsets: list[int] = out["offsets"]
         self.per: int | None = out["per_flight"]
@@ -950,22 +946,11 @@ def _rows(name: str) -> Callable[[_Stack, int, FlightResult], Any]:
     return lambda st, i, _r: st.rows(name, i)
 
 
-#: What each estimated column is without sensors (the truth).
-_TRUTH_OF_EST: tuple[Callable[[FlightResult], Any], ...] = (
-    lambda r: r.euler,
-    lambda r: r.chi,
-    lambda r: r.state[:, :3],
-    lambda r: r.va,
-    lambda r: r.beta,
-    lambda r: r.lateral_error,
-)
-
-
-def _estimated(
-    name: str, truth: Callable[[FlightResult], Any]
-) -> Callable[[_Stack, int, FlightResult], Any]:
+def _estimated(name: str) -> Callable[[_Stack, int, FlightResult], Any]:
     """An estimated column: the stacked one with sensors, else the truth."""
-    return lambda st, i, r: st.rows(name, i) if st.has_est else truth(r)
+    return lambda st, i, r: (
+        st.rows(name, i) if st.has_est else _truth_as_estimate(name, functools.partial(getattr, r))
+    )
 
 
 #: How each field of a :class:`_StackedFlightResult` is found: a view of the stacked
@@ -980,7 +965,7 @@ _STACKED_FIELDS: dict[str, Callable[[_Stack, int, FlightResult], Any]] = {
     "command_names": lambda st, _i, _r: list(st.command_names),
     "segments": lambda st, i, _r: list(st.segments[i]),
     "events": lambda st, i, _r: st.events[st.event_offsets[i] : st.event_offsets[i + 1]],
-    **{k: _estimated(k, truth) for k, truth in zip(_EST_FIELDS, _TRUTH_OF_EST, strict=True)},
+    **{k: _estimated(k) for k in ESTIMATE_COLUMNS},
 }
 for _name, _get in _STACKED_FIELDS.items():
     setattr(_StackedFlightResult, _name, _Lazy(_name, _get))
@@ -995,7 +980,7 @@ def _plain_flight_result(fields: dict[str, Any]) -> FlightResult:
 
 _FIELDS = tuple(f.name for f in dataclasses.fields(FlightResult))
 assert set(_FIELDS) == set(_STACKED_FIELDS), "every field of a stacked result is found"
-assert set(_FIELDS) == {*_CORE_FIELDS, *_EST_FIELDS, "autopilot", "plan", "aircraft"} | {
+assert set(_FIELDS) == {*_CORE_FIELDS, *ESTIMATE_COLUMNS, "autopilot", "plan", "aircraft"} | {
     "segments",
     "events",
 }, "FlightResult._from_core fills every field"

@@ -30,7 +30,7 @@ import numpy as np
 import pytest
 
 import wingslevel as wl
-from wingslevel.conventions import HISTORY_COLUMNS
+from wingslevel.conventions import ESTIMATE_COLUMNS, HISTORY_COLUMNS
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -44,16 +44,7 @@ __all__ = [
     "wl_trim",
 ]
 
-_ARRAYS = (
-    *HISTORY_COLUMNS,
-    "est_euler",
-    "est_chi",
-    "est_position",
-    "est_va",
-    "est_beta",
-    "beta_est",
-    "est_lateral_error",
-)
+_ARRAYS = (*HISTORY_COLUMNS, *ESTIMATE_COLUMNS, "beta_est")
 #: The other fields of a flight, compared with ``==``.
 _OTHERS = ("end", "autopilot", "plan", "aircraft", "command_names", "segments", "events")
 

@@ -32,9 +32,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from wingslevel import design
+from wingslevel._core import linear_model, roll_gains, trim
 from wingslevel.conventions import renamed
 from wingslevel.errors import ParameterError
-from wingslevel.profiles import Profile, load_set
+from wingslevel.profiles import Profile, aircraft_for, build_simulator, load_set
+from wingslevel.sweeps.sweep import sweep
 
 __all__ = [
     "DEFAULTS",
@@ -189,11 +192,8 @@ def roll_margins(profile: Profile, roll_wn: float, roll_zeta: float) -> tuple[fl
     """
     import control as ct
 
-    import wingslevel as wl
-    from wingslevel import design
-
     lm = _linear_model(profile)
-    kp, kd = wl.roll_gains(lm.a_phi1, lm.a_phi2, roll_wn, roll_zeta)
+    kp, kd = roll_gains(lm.a_phi1, lm.a_phi2, roll_wn, roll_zeta)
     gm, pm, *_ = ct.stability_margins(ct.tf([kd, kp], [1.0]) * design.roll_plant(lm))
     return (math.inf if not np.isfinite(gm) else 20 * math.log10(gm)), float(pm)
 
@@ -202,13 +202,11 @@ _LM: dict[tuple[Any, ...], Any] = {}
 
 
 def _linear_model(p: Profile) -> Any:
-    import wingslevel as wl
-
     a = p["airframe"]
     key = (a["preset"], a["side_force_scale"], a["roll_beta_scale"], p["plan"]["airspeed_mps"])
     if key not in _LM:
-        ac = wl.profiles.aircraft_for(p)
-        _LM[key] = wl.linear_model(ac, wl.trim(ac, p["plan"]["airspeed_mps"]))
+        ac = aircraft_for(p)
+        _LM[key] = linear_model(ac, trim(ac, p["plan"]["airspeed_mps"]))
     return _LM[key]
 
 
@@ -405,8 +403,6 @@ def tune(
     """
     from scipy.optimize import NonlinearConstraint, differential_evolution
 
-    from wingslevel.sweeps import sweep
-
     profs = list(profile) if isinstance(profile, list | tuple) else load_set(profile)  # type: ignore[arg-type]
     scheme = scheme or profs[0]["autopilot"]["scheme"]
     params = list(parameters or parameters_for(scheme))
@@ -601,9 +597,6 @@ def designed_poles(profiles: Sequence[Profile], scheme: str) -> pd.DataFrame:
         ``plan``, ``loop``, ``pole`` (complex), ``wn`` (rad/s), ``zeta``.
     """
     import control as ct
-
-    from wingslevel import design
-    from wingslevel.profiles import build_simulator
 
     rows = []
     for p in profiles:

@@ -27,9 +27,10 @@ from .fit import (
     ratc_gains,
 )
 from .flight_frame import flight_frame
+from .flight_log import FlightLog
 from .flightline import flightline_errors, image_error, lateral_error, segment_stats
 from .frame import log_from_frame
-from .load import FlightLog, load
+from .load import load
 from .mission import mission_from_targets, nav_waypoints
 from .servo import ServoChannel
 from .ulog_writer import write_ulog

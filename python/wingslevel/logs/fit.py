@@ -71,11 +71,14 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
+from wingslevel._core import Aircraft
 from wingslevel._core import ratc_gains as _core_ratc_gains
 from wingslevel.errors import IdentifiabilityError, ParameterError, WingslevelError
 
+from .flight_log import _NEEDS
+
 if TYPE_CHECKING:
-    from .load import FlightLog
+    from .flight_log import FlightLog
 
 Axis = Literal["yaw", "roll"]
 MIN_RATE_HZ = 10.0
@@ -1066,9 +1069,7 @@ def log_fit_frame(log: FlightLog) -> tuple[pd.DataFrame, float]:
 def _aircraft_constants(aircraft: object) -> tuple[float, float, float]:
     """``(rho, S, b)`` from an ``Aircraft``, its ``to_dict()`` or a preset name."""
     if isinstance(aircraft, str):
-        import wingslevel as wl
-
-        aircraft = wl.Aircraft.preset(aircraft)
+        aircraft = Aircraft.preset(aircraft)
     d = aircraft if isinstance(aircraft, Mapping) else aircraft.to_dict()  # type: ignore[attr-defined]
     try:
         return float(d["air"]["rho"]), float(d["geometry"]["s"]), float(d["geometry"]["b"])
@@ -1144,8 +1145,6 @@ def fit_log(
         )
     missing = [n for n in ("attitude", "surfaces") if not log.has(n)]
     if missing:
-        from .load import _NEEDS
-
         kinds = " / ".join(t for n in missing for t in _NEEDS[n])
         return _refused(
             axis,

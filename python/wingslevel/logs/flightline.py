@@ -33,7 +33,7 @@ from wingslevel.errors import MissingMessageError, ParameterError
 from .mission import mission_from_targets, nav_waypoints
 
 if TYPE_CHECKING:
-    from .load import FlightLog
+    from .flight_log import FlightLog
 
 
 def cross_track(

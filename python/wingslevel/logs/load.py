@@ -10,16 +10,11 @@ same autopilot that do.
 
 from __future__ import annotations
 
-import contextlib
-import io
 import math
 import os
-import sys
-import tempfile
 import warnings
 from collections import Counter
-from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, field
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Literal, NamedTuple
 
@@ -34,8 +29,12 @@ from wingslevel.errors import (
 )
 
 from . import _integrity
-from ._geo import to_local_ne
+from .derived import _body_rates_from_angles, _euler_rates, _mode_intervals
+from .flight_log import _NEEDS as _NEEDS  # re-exported: it was defined here
+from .flight_log import FlightLog
+from .local_frame import _add_local_frame, _choose_home
 from .mission import mission_frame
+from .quiet import _quiet
 from .servo import ServoChannel, servo_map, surface_channels, throws_rad
 from .ulog import is_ulog, read_ulog
 
@@ -100,219 +99,8 @@ _DF_TYPES = [
 _GCS_TYPES = {6, 18, 26, 27}  # MAV_TYPE_GCS, ONBOARD_CONTROLLER, SERVO, ADSB
 _MAV_AUTOPILOT_INVALID = 8
 
-_NEEDS: dict[str, tuple[str, ...]] = {
-    "attitude": ("ATTITUDE", "ATT"),
-    "position": ("GLOBAL_POSITION_INT", "POS", "GPS"),
-    "airspeed": ("VFR_HUD", "ARSP", "CTUN"),
-    "groundspeed": ("VFR_HUD", "GPS"),
-    "agl": ("TERRAIN_REPORT", "RANGEFINDER", "TERR", "RFND"),
-    "servos": ("SERVO_OUTPUT_RAW", "RCOU"),
-    "surfaces": ("SERVO_OUTPUT_RAW", "RCOU"),
-    "nav": ("NAV_CONTROLLER_OUTPUT", "NTUN"),
-    "mission_current": ("MISSION_CURRENT",),
-    "targets": ("POSITION_TARGET_GLOBAL_INT",),
-    "sideslip": ("AOA_SSA", "AOA"),
-}
-
-
-@dataclass
-class FlightLog:
-    """A loaded flight log: DataFrames on the autopilot boot clock (index ``t_s``).
-
-    Frames that the log cannot provide raise :class:`MissingMessageError` naming the message
-    types that would have provided them; :meth:`has` tells without raising.
-
-    Attributes
-    ----------
-    path : Path
-        The file.
-    format : {"tlog", "dataflash", "ulog", "frame"}
-        Log format (``"frame"``: built by :meth:`from_frame`).
-    params : dict
-        Parameters by name (last value logged).
-    modes : DataFrame
-        Flight-mode intervals: ``start``, ``end`` (s), ``mode`` (name), ``mode_num``.
-    mission : DataFrame
-        Mission items (``seq``, ``command``, ``name``, ``frame``, ``lat``, ``lon``, ``alt``,
-        ``param1..4``, ``n``, ``e``); empty when the log holds none (``mission_source``
-        says where it came from).
-    home : tuple of float or None
-        Home ``(lat_deg, lon_deg, alt_m_amsl)`` used for the local frame.
-    home_source : str
-        Where the home came from.
-    servo_channels : dict
-        Channel -> :class:`ServoChannel` used for the surfaces.
-    counts : dict
-        Message counts by type (all types, not just those loaded).
-    notes : list of str
-        Assumptions and repairs made while loading (also issued as warnings).
-    firmware : str or None
-        Firmware string when logged.
-    vehicle : str
-        ``"fixed_wing"``, ``"multicopter"``, ``"vtol"`` or ``"unknown"`` (not determined);
-        a fit refuses a multicopter.
-    vehicle_source : str
-        What ``vehicle`` was read from.
-    """
-
-    path: Path
-    format: Literal["tlog", "dataflash", "ulog", "frame"]
-    params: dict[str, float]
-    modes: pd.DataFrame
-    mission: pd.DataFrame
-    home: tuple[float, float, float] | None
-    home_source: str
-    servo_channels: dict[int, ServoChannel]
-    counts: dict[str, int]
-    notes: list[str] = field(default_factory=list)
-    firmware: str | None = None
-    mission_source: str = "none"
-    frames: dict[str, pd.DataFrame] = field(default_factory=dict, repr=False)
-    vehicle: str = "unknown"
-    vehicle_source: str = ""
-
-    @classmethod
-    def from_frame(
-        cls,
-        df: pd.DataFrame,
-        *,
-        columns: Mapping[str, str] | None = None,
-        units: Mapping[str, str] | None = None,
-        home: tuple[float, float, float] | None = None,
-        name: str = "frame",
-    ) -> FlightLog:
-        """A log from a DataFrame of time-stamped signals: see :mod:`wingslevel.logs.frame`.
-
-        Parameters
-        ----------
-        df : DataFrame
-            One row per sample.
-        columns : mapping, optional
-            Canonical signal (``t``, ``roll``, ``p``, ``aileron``, ...) -> column of ``df``.
-        units : mapping, optional
-            Unit per group (``time``, ``angle``, ``rate``, ``speed``) or per signal.
-        home : tuple, optional
-            Home ``(lat, lon, alt)`` for the local frame.
-        name : str
-            Name reported as the log's ``path``.
-
-        Returns
-        -------
-        FlightLog
-            With ``format == "frame"``.
-        """
-        from .frame import log_from_frame
-
-        return log_from_frame(df, columns=columns, units=units, home=home, name=name)
-
-    def __repr__(self) -> str:
-        """A one-line summary: file, format, time span, modes (not the frames)."""
-        modes = (
-            ",".join(dict.fromkeys(str(m) for m in self.modes["mode"])) if len(self.modes) else ""
-        )
-        try:
-            span = f"{self.t_start:.1f}..{self.t_end:.1f} s"
-        except ValueError:  # a log without a time base
-            span = "no time base"
-        return (
-            f"FlightLog({self.path.name!r}, format={self.format!r}, t={span}, "
-            f"modes=[{modes}], messages={sum(self.counts.values())}, notes={len(self.notes)})"
-        )
-
-    def has(self, name: str) -> bool:
-        """Whether the log provides the frame ``name`` (``"agl"``, ``"surfaces"``, ...)."""
-        f = self.frames.get(name)
-        return f is not None and len(f) > 0
-
-    def frame(self, name: str) -> pd.DataFrame:
-        """The frame ``name``; raise :class:`MissingMessageError` when the log lacks it.
-
-        Parameters
-        ----------
-        name : str
-            One of ``attitude``, ``position``, ``airspeed``, ``groundspeed``, ``agl``,
-            ``servos``, ``surfaces``, ``nav``, ``mission_current``, ``targets``,
-            ``statustext``, ``sideslip``.
-
-        Returns
-        -------
-        DataFrame
-            Indexed by ``t_s``.
-        """
-        if self.has(name):
-            return self.frames[name]
-        need = _NEEDS.get(name, ())
-        kinds = " or ".join(need) if need else "the needed messages"
-        raise MissingMessageError(
-            f"{self.path.name}: no {name} data: the log has no {kinds} messages", need
-        )
-
-    attitude = property(lambda self: self.frame("attitude"), doc="Attitude and rates (rad).")
-    position = property(lambda self: self.frame("position"), doc="lat/lon/alt and local n/e/d.")
-    airspeed = property(lambda self: self.frame("airspeed"), doc="Airspeed (m/s).")
-    groundspeed = property(lambda self: self.frame("groundspeed"), doc="Groundspeed (m/s).")
-    agl = property(lambda self: self.frame("agl"), doc="Height above ground (m).")
-    servos = property(lambda self: self.frame("servos"), doc="Raw PWM per channel (us).")
-    surfaces = property(lambda self: self.frame("surfaces"), doc="Surface deflections (rad).")
-    nav = property(lambda self: self.frame("nav"), doc="Navigation controller output.")
-    sideslip = property(
-        lambda self: self.frame("sideslip"),
-        doc="Angle of attack ``aoa`` and sideslip ``ssa`` (rad; AOA_SSA / DataFlash AOA).",
-    )
-
-    @property
-    def t_start(self) -> float:
-        """First boot-clock time in the log (s)."""
-        return float(min(f.index.min() for f in self.frames.values() if len(f)))
-
-    @property
-    def t_end(self) -> float:
-        """Last boot-clock time in the log (s)."""
-        return float(max(f.index.max() for f in self.frames.values() if len(f)))
-
-    def rate_hz(self, name: str) -> float:
-        """Median sample rate of a frame in Hz."""
-        idx = np.asarray(self.frame(name).index, dtype=float)
-        dt = np.diff(idx)
-        dt = dt[dt > 0]
-        return float(1.0 / np.median(dt)) if dt.size else float("nan")
-
-    def mode_at(self, t: np.ndarray | pd.Index) -> np.ndarray:
-        """Mode name at each time (``""`` outside any interval)."""
-        t = np.asarray(t, dtype=float)
-        out = np.full(t.shape, "", dtype=object)
-        for row in self.modes.itertuples():
-            out[(t >= row.start) & (t <= row.end)] = row.mode
-        return out
-
 
 # --------------------------------------------------------------------------- reading
-
-
-@contextlib.contextmanager
-def _quiet() -> Iterator[io.StringIO]:
-    """Silence pymavlink's prints (Python and C level) and collect the Python ones."""
-    buf = io.StringIO()
-    saved: list[int] = []
-    tmp = None
-    try:
-        try:
-            sys.stdout.flush()
-            sys.stderr.flush()
-            tmp = tempfile.TemporaryFile()
-            for fd in (1, 2):
-                saved.append(os.dup(fd))
-                os.dup2(tmp.fileno(), fd)
-        except (OSError, ValueError):  # pragma: no cover - no real fds (some IDEs)
-            saved = []
-        with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
-            yield buf
-    finally:
-        for fd, old in zip((1, 2), saved, strict=False):
-            os.dup2(old, fd)
-            os.close(old)
-        if tmp is not None:
-            tmp.close()
 
 
 def _mavutil() -> Any:
@@ -624,54 +412,6 @@ def _instance0(rows: list[dict], key: str = "I") -> list[dict]:
     return rows
 
 
-def _euler_rates(att: pd.DataFrame) -> pd.DataFrame:
-    """Add phi_dot, theta_dot, psi_dot (eq:gen4) from body rates p, q, r."""
-    phi, th = att["roll"].to_numpy(), att["pitch"].to_numpy()
-    p, q, r = (att[c].to_numpy() for c in ("rollspeed", "pitchspeed", "yawspeed"))
-    cth = np.cos(th)
-    cth = np.where(np.abs(cth) < 1e-6, 1e-6, cth)
-    att["phi_dot"] = p + (q * np.sin(phi) + r * np.cos(phi)) * np.sin(th) / cth
-    att["theta_dot"] = q * np.cos(phi) - r * np.sin(phi)
-    att["psi_dot"] = (q * np.sin(phi) + r * np.cos(phi)) / cth
-    return att
-
-
-def _body_rates_from_angles(att: pd.DataFrame) -> pd.DataFrame:
-    t = att.index.to_numpy(dtype=float)
-    phi = att["roll"].to_numpy()
-    th = att["pitch"].to_numpy()
-    psi = np.unwrap(att["yaw"].to_numpy())
-    if t.size < 3:
-        for c in ("rollspeed", "pitchspeed", "yawspeed"):
-            att[c] = np.nan
-        return att
-    dphi, dth, dpsi = (np.gradient(x, t) for x in (phi, th, psi))
-    att["rollspeed"] = dphi - dpsi * np.sin(th)
-    att["pitchspeed"] = dth * np.cos(phi) + dpsi * np.sin(phi) * np.cos(th)
-    att["yawspeed"] = -dth * np.sin(phi) + dpsi * np.cos(phi) * np.cos(th)
-    return att
-
-
-def _mode_intervals(
-    times: np.ndarray, nums: np.ndarray, names: list[str], t_end: float
-) -> pd.DataFrame:
-    rows: list[dict[str, object]] = []
-    for k in range(len(times)):
-        if rows and rows[-1]["mode_num"] == nums[k]:
-            continue
-        if rows:
-            rows[-1]["end"] = float(times[k])
-        rows.append(
-            {
-                "start": float(times[k]),
-                "end": t_end,
-                "mode": names[k],
-                "mode_num": int(nums[k]),
-            }
-        )
-    return pd.DataFrame(rows, columns=["start", "end", "mode", "mode_num"])
-
-
 def _plane_mode_name(mavutil: Any, num: int, mav_type: int | None = None) -> str:
     mapping = mavutil.mode_mapping_apm
     if mav_type is not None:
@@ -763,58 +503,6 @@ def load(
         warnings.warn(n, LogDamageWarning if damage else UserWarning, stacklevel=2)
     log.notes = log.notes + info
     return log
-
-
-def _choose_home(
-    frames: dict[str, pd.DataFrame],
-    mission: pd.DataFrame,
-    home_candidates: list[tuple[str, tuple[float, float, float]]],
-    home: tuple[float, float, float] | None,
-    item0_is_home: bool = True,
-) -> tuple[tuple[float, float, float] | None, str]:
-    """The home for the local frame and where it came from (user, mission item 0 when the
-    autopilot keeps home there as ArduPilot does, the log's own home candidates in order,
-    then the first position fix)."""
-    if home is not None:
-        return (float(home[0]), float(home[1]), float(home[2])), "user"
-    cands = list(home_candidates)
-    if item0_is_home and len(mission) and mission.iloc[0]["seq"] == 0:
-        r0 = mission.iloc[0]
-        if abs(r0["lat"]) > 1e-6 or abs(r0["lon"]) > 1e-6:
-            cands.insert(
-                0, ("mission item 0", (float(r0["lat"]), float(r0["lon"]), float(r0["alt"])))
-            )
-    pos = frames.get("position")
-    if pos is not None and len(pos):
-        ok = pos[(pos["lat"].abs() > 1e-6) | (pos["lon"].abs() > 1e-6)]
-        if len(ok):
-            r = ok.iloc[0]
-            cands.append(
-                ("first position fix", (float(r["lat"]), float(r["lon"]), float(r["alt"])))
-            )
-    if cands:
-        source, chosen = cands[0]
-        return chosen, source
-    return None, "none"
-
-
-def _add_local_frame(
-    frames: dict[str, pd.DataFrame],
-    mission: pd.DataFrame,
-    home: tuple[float, float, float] | None,
-) -> None:
-    """Add local ``n``/``e``/``d`` about ``home`` to the position frame and the mission."""
-    if home is None:
-        return
-    pos = frames.get("position")
-    if pos is not None and len(pos):
-        n, e = to_local_ne(pos["lat"], pos["lon"], home[0], home[1])
-        pos["n"], pos["e"], pos["d"] = n, e, -(pos["alt"].to_numpy() - home[2])
-    if len(mission):
-        n, e = to_local_ne(mission["lat"], mission["lon"], home[0], home[1])
-        has_pos = (mission["lat"].abs() > 1e-9) | (mission["lon"].abs() > 1e-9)
-        mission["n"] = np.where(has_pos, n, np.nan)
-        mission["e"] = np.where(has_pos, e, np.nan)
 
 
 def _ardupilot_surfaces(

@@ -52,7 +52,11 @@ import pandas as pd
 from wingslevel.errors import LogFormatError, ParameterError
 
 from ._geo import to_latlon
+from .derived import _euler_rates, _mode_intervals
+from .flight_log import FlightLog
+from .local_frame import _add_local_frame, _choose_home
 from .mission import mission_frame
+from .quiet import _quiet
 from .servo import ServoChannel, function_number, throws_rad
 
 NAV_STATE_NAMES: dict[int, str] = {
@@ -170,8 +174,6 @@ def _body_rates(
 
 
 def _attitude(u: Any, notes: list[str], name: str) -> pd.DataFrame | None:
-    from .load import _euler_rates
-
     att = _topic(u, "vehicle_attitude")
     if att is None:
         return None
@@ -259,8 +261,6 @@ def _airspeed(u: Any) -> pd.DataFrame | None:
 
 
 def _modes(u: Any, t_end: float) -> pd.DataFrame:
-    from .load import _mode_intervals
-
     vs = _topic(u, "vehicle_status")
     if vs is None or "nav_state" not in vs:
         return _mode_intervals(np.array([]), np.array([]), [], t_end)
@@ -465,8 +465,6 @@ def read_ulog(
         If pyulog cannot parse the file, it holds no data, or it is corrupt (``on_damage``).
     """
     from pyulog import ULog
-
-    from .load import FlightLog, _add_local_frame, _choose_home, _quiet
 
     p = Path(path)
     try:

@@ -5,14 +5,15 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, Any
 
-from wingslevel import _core
+from wingslevel import _core, autopilots, plans
 from wingslevel.errors import ParameterError
+from wingslevel.profiles.catalog import load
 from wingslevel.profiles.schema import ACTUATOR_KEYS, GUST_NAMES, SENSOR_OVERRIDES
+from wingslevel.sim import Simulator
 
 if TYPE_CHECKING:
     from wingslevel._core import Actuators, Aircraft, AutopilotSpec, Plan, Sensors, Wind
     from wingslevel.profiles.profile import Profile
-    from wingslevel.sim import Simulator
 
 __all__ = [
     "AIRFRAME_DESCRIPTIONS",
@@ -158,8 +159,6 @@ def plan_for(profile: Profile) -> Plan:
     -------
     Plan
     """
-    from wingslevel import plans
-
     p = profile["plan"]
     common = {"altitude_m": p["altitude_m"], "airspeed_mps": p["airspeed_mps"]}
     if p["kind"] == "figure_eight":
@@ -204,8 +203,6 @@ def autopilot_for(profile: Profile, scheme: str | None = None) -> AutopilotSpec:
     -------
     AutopilotSpec
     """
-    from wingslevel import autopilots
-
     ap = profile["autopilot"]
     s = ap["scheme"] if scheme is None else scheme
     if s == "survey":
@@ -269,9 +266,6 @@ def build_simulator(
     -------
     Simulator
     """
-    from wingslevel.profiles import load
-    from wingslevel.sim import Simulator
-
     p = load(profile)
     g = p["guidance"]
     sim = Simulator(

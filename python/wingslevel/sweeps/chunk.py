@@ -8,6 +8,10 @@ from typing import Any
 
 import pandas as pd
 
+from wingslevel.compare import segment_masks, window_stats
+from wingslevel.profiles import Profile, aircraft_for, build_simulator
+from wingslevel.sim import run_batch
+
 __all__ = ["limit_threads", "run_chunk"]
 
 
@@ -46,10 +50,6 @@ def run_chunk(
     histories : dict
         ``config_id`` to FlightResult (empty unless ``keep_history``).
     """
-    import wingslevel as wl
-    from wingslevel.compare import segment_masks, window_stats
-    from wingslevel.profiles import Profile, build_simulator
-
     profs = [Profile.from_dict(t["profile"]) for t in tasks]
     sims = [
         build_simulator(p, t["scheme"], seed=t["seed"]) for p, t in zip(profs, tasks, strict=True)
@@ -59,12 +59,12 @@ def run_chunk(
         a = p["airframe"]
         key = (a["preset"], a["side_force_scale"], a["roll_beta_scale"])
         if key not in limits:
-            limits[key] = wl.profiles.aircraft_for(p).to_dict()["limits"]["delta_r_max"]
+            limits[key] = aircraft_for(p).to_dict()["limits"]["delta_r_max"]
     results: list[Any] = [None] * len(tasks)
     durations = [float(t["duration_s"]) for t in tasks]
     for d in sorted(set(durations)):
         idx = [i for i, x in enumerate(durations) if x == d]
-        out = wl.run_batch([sims[i] for i in idx], d, until_plan_end=False)
+        out = run_batch([sims[i] for i in idx], d, until_plan_end=False)
         for i, r in zip(idx, out, strict=True):
             results[i] = r
     rows = []

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from wingslevel._core import __version__
+from wingslevel.compare import flight_duration
 from wingslevel.errors import ParameterError
 from wingslevel.profiles import Profile, load_set
 
@@ -86,8 +88,6 @@ def config_id(profile: Mapping[str, Any], scheme: str, seed: int, duration_s: fl
     str
         20 hex digits of a SHA-256 over canonical JSON.
     """
-    from wingslevel import __version__
-
     blob = json.dumps(
         {
             "profile": profile,
@@ -180,8 +180,6 @@ def expand(
         Bad grid, an unknown key or a value out of range (named by the profile schema),
         or two identical flights.
     """
-    from wingslevel.compare import flight_duration
-
     points = grid_points(grid)
     swept: list[str] = []
     for pt in points:
