@@ -220,20 +220,24 @@ mod tests {
     #[test]
     fn design_targets_are_checked_when_the_spec_is_made() {
         let cfg = AutopilotConfig::aotc();
-        let mut d = DesignSpec::default();
-        d.w_chi = 0.5;
+        let base = DesignSpec::default();
+        let d = DesignSpec { w_chi: 0.5, ..base };
         let e = AutopilotSpec::new(cfg, d, None, 0.0)
             .unwrap_err()
             .to_string();
         assert!(e.contains("`w_chi` = 0.5"), "{e}");
-        let mut d = DesignSpec::default();
-        d.altitude_zeta = -1.0;
+        let d = DesignSpec {
+            altitude_zeta: -1.0,
+            ..base
+        };
         let e = AutopilotSpec::new(cfg, d, None, 0.0)
             .unwrap_err()
             .to_string();
         assert!(e.contains("`zeta` = -1"), "{e}");
-        let mut d = DesignSpec::default();
-        d.w_h = f64::NAN;
+        let d = DesignSpec {
+            w_h: f64::NAN,
+            ..base
+        };
         assert!(AutopilotSpec::new(cfg, d, None, 0.0).is_err());
         assert!(DesignSpec::default().validate().is_ok());
     }
