@@ -162,8 +162,7 @@ impl Dynamics {
         let (thrust, torque) = self.prop.thrust_torque_lanes(air.va, u[3]);
         // The quaternion may be slightly off unit length inside an RK4 stage; gravity uses
         // the same (unnormalised) rotation as the kinematics, whose error RK4 controls.
-        let w = self.weight;
-        let fg = [r[2][0] * w, r[2][1] * w, r[2][2] * w];
+        let fg = gravity::gravity_lanes(r, self.weight);
         // `+ 0.0` as nalgebra's `fa + fg + (thrust, 0, 0)` does (it turns -0 into +0).
         let force = [
             fa[0] + fg[0] + thrust,
