@@ -18,10 +18,8 @@ use wingslevel::env::{
     Outcome, ResetParams, SurveyEnv, TaskOptions,
 };
 use wingslevel::guidance::Follower;
-use wingslevel::sim::Simulator;
+use wingslevel::sim::{KIND_NAMES, Simulator};
 use wingslevel::wind::WindModel;
-
-const KIND_NAMES: [&str; 3] = ["line", "fillet", "orbit"];
 
 /// Convert one task option for `TaskOptions` (types only: defaults and ranges are the
 /// core's); `None` keeps the default.
@@ -69,7 +67,7 @@ fn info_dict<'py>(py: Python<'py>, i: &Info) -> PyResult<Bound<'py, PyDict>> {
     d.set_item(intern!(py, "segment"), i.segment)?;
     d.set_item(
         intern!(py, "segment_kind"),
-        KIND_NAMES[usize::from(i.kind).min(2)],
+        KIND_NAMES[usize::from(i.kind).min(KIND_NAMES.len() - 1)],
     )?;
     d.set_item(
         intern!(py, "failure"),

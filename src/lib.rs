@@ -41,6 +41,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(closedloop::plan_circle, m)?)?;
     m.add_function(wrap_pyfunction!(closedloop::min_turn_radius, m)?)?;
     m.add("G_DEFAULT", wingslevel::params::G_DEFAULT)?;
+    m.add("KIND_NAMES", wingslevel::sim::KIND_NAMES.to_vec())?;
     m.add_function(wrap_pyfunction!(closedloop::plan_rectangle, m)?)?;
     m.add_function(wrap_pyfunction!(closedloop::plan_waypoints, m)?)?;
     m.add_function(wrap_pyfunction!(closedloop::plan_dubins, m)?)?;

@@ -7,6 +7,8 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "G_DEFAULT",
+    "KIND_NAMES",
     "Actuators",
     "Aircraft",
     "AutopilotSpec",
@@ -31,6 +33,7 @@ __all__ = [
     "isa_env_problem",
     "isa_levels",
     "linear_model",
+    "min_turn_radius",
     "moment_compensation",
     "motor_power",
     "plan_circle",
@@ -51,6 +54,7 @@ __all__ = [
 
 __version__: str
 G_DEFAULT: float
+KIND_NAMES: list[str]
 
 _F = npt.NDArray[np.float64]
 _ArrayLike = npt.ArrayLike

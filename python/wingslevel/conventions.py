@@ -86,6 +86,7 @@ import warnings
 from collections.abc import Callable, Mapping
 from typing import Any, Literal, TypeVar
 
+from wingslevel import _core
 from wingslevel.errors import ParameterError
 
 __all__ = [
@@ -110,7 +111,7 @@ Convention = Literal["right", "paper"]
 DEFAULT_CONVENTION: Convention = "right"
 
 #: Segment kind codes: ``KIND_NAMES[code]`` (``FlightResult.kind``, env ``segment_kind``).
-KIND_NAMES: tuple[str, ...] = ("line", "fillet", "orbit")
+KIND_NAMES: tuple[str, ...] = tuple(_core.KIND_NAMES)
 
 #: Segment kinds of the logs' flight-line errors.
 LOG_KIND_NAMES: tuple[str, ...] = ("leg", "turn")

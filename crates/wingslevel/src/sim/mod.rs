@@ -30,7 +30,7 @@ mod tests;
 
 pub use batch::{run_batch, run_batch_refs, run_batch_stoppable};
 pub use history::{COMMAND_NAMES, EstHistory, History, SAMPLE_BYTES};
-pub use record::{StepRecord, kind_code};
+pub use record::{KIND_NAMES, StepRecord, kind_code};
 pub use run_loop::{MAX_HISTORY_BYTES, RunEnd};
 pub use simulator::Simulator;
 pub use stacked::{StackedRun, planned_rows, run_batch_stacked};

@@ -5,7 +5,11 @@ use crate::sensing::EstRecord;
 use crate::state::{Inputs, State};
 use nalgebra::Vector3;
 
-/// Numeric code of a segment kind in recorded histories: line 0, fillet 1, orbit 2.
+/// The names of the segment kinds, indexed by [`kind_code`].
+pub const KIND_NAMES: [&str; 3] = ["line", "fillet", "orbit"];
+
+/// Numeric code of a segment kind in recorded histories: line 0, fillet 1, orbit 2
+/// ([`KIND_NAMES`]).
 pub fn kind_code(k: SegmentKind) -> u8 {
     match k {
         SegmentKind::Line => 0,
