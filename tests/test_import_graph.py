@@ -49,9 +49,12 @@ def _module_names() -> dict[str, Path]:
 
 
 def _extension_names() -> set[str]:
-    """Names of the compiled modules (``wingslevel._core``): submodules without imports."""
+    """Names of the compiled modules (``wingslevel._core``): submodules without imports,
+    found by their stubs (``_core.pyi``, in the repository) or their binaries (present only
+    after an in-place build such as ``maturin develop``; an installed wheel puts them in
+    site-packages)."""
     names = set()
-    for pattern in ("*.so", "*.pyd"):
+    for pattern in ("*.pyi", "*.so", "*.pyd"):
         for path in ROOT.rglob(pattern):
             stem = path.name.split(".", 1)[0]
             names.add(".".join([PACKAGE, *path.relative_to(ROOT).parent.parts, stem]))
