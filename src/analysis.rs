@@ -133,18 +133,8 @@ pub fn trim(
 ) -> BindResult<PyTrim> {
     let d = Dynamics::new(aircraft.inner.clone(), 0.01)?;
     let t = wingslevel::trim(&d, va, gamma, radius)?;
-    let bad = t.limit_violations(&aircraft.inner);
-    if strict && !bad.is_empty() {
-        let what: Vec<String> = bad
-            .iter()
-            .map(|(n, v, l)| format!("{n} = {v:.4} beyond {l}"))
-            .collect();
-        return Err(wingslevel::Error::Synthesis(format!(
-            "the trim at va = {va} m/s, gamma = {gamma} rad, radius = {radius} m needs {}; \
-             the airframe cannot hold it (pass strict=False to get it flagged)",
-            what.join(", ")
-        ))
-        .into());
+    if strict {
+        t.check_limits(&aircraft.inner)?;
     }
     Ok(PyTrim {
         inner: t,

@@ -1,13 +1,10 @@
-//! Image error, the paper-layout flight table and the moment compensation for Python: glue
-//! over `wingslevel::image`, `wingslevel::flight_table` and
-//! `wingslevel::autopilot::MomentCompensation` (every number is computed there).
+//! Image error and the paper-layout flight table for Python: glue over `wingslevel::image`
+//! and `wingslevel::flight_table` (every number is computed there).
 
-use crate::aircraft::PyAircraft;
-use crate::errors::{BindError, ParameterError};
+use crate::errors::ParameterError;
 use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use wingslevel::autopilot::{Measured, MomentCompensation};
 use wingslevel::flight_table::{
     ErrorSeries, Height, HeightColumn, NonFinite, column_names, height_tag, table_row,
 };
@@ -231,62 +228,11 @@ pub fn flight_table<'py>(
     Ok(out)
 }
 
-/// The autopilot's moment compensation (`autopilot::compensation`) of `aircraft`: the
-/// aileron and rudder about trim (rad) for the loop outputs `u_a`, `u_r` (rad), sideslip
-/// `beta` (rad), body rates `p`, `r` (rad/s) at airspeed `va` (m/s), rudder share `kappa`.
-/// Linear in `(u_a, u_r, beta, p, r)` at a fixed airspeed.
-#[pyfunction]
-#[pyo3(signature = (aircraft, u_a, u_r, beta, p, r, va, kappa = 1.0))]
-#[allow(clippy::too_many_arguments)]
-pub fn moment_compensation(
-    aircraft: &PyAircraft,
-    u_a: f64,
-    u_r: f64,
-    beta: f64,
-    p: f64,
-    r: f64,
-    va: f64,
-    kappa: f64,
-) -> PyResult<(f64, f64)> {
-    for (name, v) in [
-        ("u_a", u_a),
-        ("u_r", u_r),
-        ("beta", beta),
-        ("p", p),
-        ("r", r),
-        ("va", va),
-        ("kappa", kappa),
-    ] {
-        if !v.is_finite() {
-            return Err(ParameterError::new_err(format!(
-                "`{name}` must be finite, got {v}"
-            )));
-        }
-    }
-    let mc = MomentCompensation::new(&aircraft.inner).map_err(BindError)?;
-    let m = Measured {
-        phi: 0.0,
-        theta: 0.0,
-        psi: 0.0,
-        p,
-        q: 0.0,
-        r,
-        va,
-        beta,
-        chi: 0.0,
-        vg: va,
-        h: 0.0,
-    };
-    let c = mc.apply(u_a, u_r, kappa, &m);
-    Ok((c.delta_a, c.delta_r))
-}
-
 /// Register this file's functions on the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(image_error, m)?)?;
     m.add_function(wrap_pyfunction!(flight_table, m)?)?;
     m.add_function(wrap_pyfunction!(flight_table_columns, m)?)?;
     m.add_function(wrap_pyfunction!(flight_table_tag, m)?)?;
-    m.add_function(wrap_pyfunction!(moment_compensation, m)?)?;
     Ok(())
 }

@@ -4,6 +4,7 @@
 mod aircraft;
 mod analysis;
 mod closedloop;
+mod compensation;
 mod convert;
 mod detach;
 mod dispatch;
@@ -55,6 +56,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<envs::PySurveyEnvBatch>()?;
     m.add_function(wrap_pyfunction!(closedloop::plan_legs, m)?)?;
     image_stats::register(m)?;
+    m.add_function(wrap_pyfunction!(compensation::moment_compensation, m)?)?;
     dispatch::register(m)?;
     Ok(())
 }

@@ -66,6 +66,29 @@ impl Trim {
     }
 }
 
+impl Trim {
+    /// `Ok` if the airframe can hold this trim, else a [`Error::Synthesis`] naming every
+    /// input beyond its limit ([`Trim::limit_violations`]) and the flight condition.
+    pub fn check_limits(&self, params: &crate::AircraftParams) -> Result<()> {
+        let bad = self.limit_violations(params);
+        if bad.is_empty() {
+            return Ok(());
+        }
+        let what: Vec<String> = bad
+            .iter()
+            .map(|(n, v, l)| format!("{n} = {v:.4} beyond {l}"))
+            .collect();
+        Err(Error::Synthesis(format!(
+            "the trim at va = {} m/s, gamma = {} rad, radius = {} m needs {}; the airframe \
+             cannot hold it (pass strict=False to get it flagged)",
+            self.va,
+            self.gamma,
+            self.radius,
+            what.join(", ")
+        )))
+    }
+}
+
 /// Build the trim state for given unknowns.
 fn trim_state(va: f64, gamma: f64, radius: f64, alpha: f64, phi: f64) -> (State, f64) {
     let (sa, ca) = alpha.sin_cos();

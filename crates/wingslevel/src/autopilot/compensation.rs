@@ -134,6 +134,50 @@ impl MomentCompensation {
         Ok(mc)
     }
 
+    /// The aileron and rudder about trim (rad) for the loop outputs `u_a`, `u_r` (rad) at
+    /// sideslip `beta` (rad), body rates `p`, `r` (rad/s), airspeed `va` (m/s) and rudder
+    /// share `kappa` ([`MomentCompensation::apply`] of those measurements alone); an error
+    /// naming the first argument that is not finite.
+    #[allow(clippy::too_many_arguments)]
+    pub fn surfaces(
+        &self,
+        u_a: f64,
+        u_r: f64,
+        beta: f64,
+        p: f64,
+        r: f64,
+        va: f64,
+        kappa: f64,
+    ) -> Result<Compensated> {
+        for (name, v) in [
+            ("u_a", u_a),
+            ("u_r", u_r),
+            ("beta", beta),
+            ("p", p),
+            ("r", r),
+            ("va", va),
+            ("kappa", kappa),
+        ] {
+            if !v.is_finite() {
+                return Err(Error::argument(name, v, "a finite number"));
+            }
+        }
+        let m = Measured {
+            phi: 0.0,
+            theta: 0.0,
+            psi: 0.0,
+            p,
+            q: 0.0,
+            r,
+            va,
+            beta,
+            chi: 0.0,
+            vg: va,
+            h: 0.0,
+        };
+        Ok(self.apply(u_a, u_r, kappa, &m))
+    }
+
     /// No cancellation (every ratio zero): the settings of an autopilot without it.
     pub(crate) fn none() -> Self {
         MomentCompensation {
@@ -193,6 +237,24 @@ mod tests {
     use crate::dynamics::Dynamics;
     use crate::state::{self, Inputs};
     use nalgebra::Vector3;
+
+    /// `surfaces` is linear in the loop outputs, sideslip and rates at a fixed airspeed
+    /// (zero in, zero out), and names an argument that is not finite.
+    #[test]
+    fn surfaces_are_linear_and_refuse_non_finite_arguments() {
+        let mc = MomentCompensation::new(&AircraftParams::aerosonde()).unwrap();
+        let zero = mc.surfaces(0.0, 0.0, 0.0, 0.0, 0.0, 25.0, 1.0).unwrap();
+        assert_eq!((zero.delta_a, zero.delta_r), (0.0, 0.0));
+        let a = mc.surfaces(0.01, -0.02, 0.03, 0.1, -0.05, 25.0, 1.0).unwrap();
+        let b = mc.surfaces(0.02, -0.04, 0.06, 0.2, -0.1, 25.0, 1.0).unwrap();
+        assert!((b.delta_a - 2.0 * a.delta_a).abs() < 1e-15);
+        assert!((b.delta_r - 2.0 * a.delta_r).abs() < 1e-15);
+        let e = mc
+            .surfaces(0.0, 0.0, f64::NAN, 0.0, 0.0, 25.0, 1.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`beta`"), "{e}");
+    }
 
     /// With the compensation applied, the body roll and yaw accelerations of the nonlinear
     /// model equal those of the decoupled models (damping + control power only), for a
