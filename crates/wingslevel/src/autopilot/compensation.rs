@@ -245,8 +245,12 @@ mod tests {
         let mc = MomentCompensation::new(&AircraftParams::aerosonde()).unwrap();
         let zero = mc.surfaces(0.0, 0.0, 0.0, 0.0, 0.0, 25.0, 1.0).unwrap();
         assert_eq!((zero.delta_a, zero.delta_r), (0.0, 0.0));
-        let a = mc.surfaces(0.01, -0.02, 0.03, 0.1, -0.05, 25.0, 1.0).unwrap();
-        let b = mc.surfaces(0.02, -0.04, 0.06, 0.2, -0.1, 25.0, 1.0).unwrap();
+        let a = mc
+            .surfaces(0.01, -0.02, 0.03, 0.1, -0.05, 25.0, 1.0)
+            .unwrap();
+        let b = mc
+            .surfaces(0.02, -0.04, 0.06, 0.2, -0.1, 25.0, 1.0)
+            .unwrap();
         assert!((b.delta_a - 2.0 * a.delta_a).abs() < 1e-15);
         assert!((b.delta_r - 2.0 * a.delta_r).abs() < 1e-15);
         let e = mc
