@@ -17,7 +17,8 @@
 //! [`Convention`] (only their means change sign); roll and sideslip are never flipped.
 
 use crate::error::{Error, Result};
-use crate::image::{Convention, Stats, image_error};
+use crate::image::{Convention, image_error};
+use crate::stats::Stats;
 
 /// Height above flat ground of an image-error column.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -32,6 +32,7 @@ pub mod sensing;
 pub mod sensors;
 pub mod sim;
 pub mod state;
+pub mod stats;
 pub mod stop;
 #[cfg(test)]
 pub(crate) mod test_fixtures;
