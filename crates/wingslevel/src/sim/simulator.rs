@@ -233,11 +233,6 @@ impl Simulator {
         self.last.as_ref()
     }
 
-    /// The path follower's gains.
-    pub fn follower(&self) -> &Follower {
-        &self.follower
-    }
-
     /// The steady part of the wind, NED m/s.
     pub fn steady_wind(&self) -> &Vector3<f64> {
         &self.wind.steady_ned
